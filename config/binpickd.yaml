@@ -321,6 +321,9 @@ perception:
       min_part_m: 0.05
       # Most cuts made in one face. [0 to 20]
       max_cuts: 4
+      # A seam may cross the face's axes this obliquely: the axes of a face of several boxes come
+      # from its depth outline and are a degree or two off (deg). [0 to 10]
+      max_slope_deg: 3
     # Face rectangles snapped to the box edges in the RGB image, plane refitted inside.
     edge_fit:
       # Snap each face rectangle to the box edges in the RGB image and refit its plane.

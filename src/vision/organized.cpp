@@ -1,6 +1,7 @@
 #include "binpick/vision/organized.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -494,29 +495,45 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
       profile[static_cast<std::size_t>(line * steps + k)] = value;
     }
   }
+  // The face's axes come from a depth outline and can be off by a degree or two, so the
+  // seam is searched as a line that may cross the sample lines obliquely.
   const int first = static_cast<int>(options_.min_part_m / kStep);
+  const int margin = std::max(first, offset) + 1;
+  const double max_slope = std::tan(options_.max_slope_deg * 3.14159265358979323846 / 180.0);
+  const double slope_step = 0.5 * kStep / (0.8 * across);  // half a sample across the whole span
+  const int slope_count = static_cast<int>(std::floor(max_slope / slope_step));
   bool found = false;
   strength = 0.0;
-  for (int k = std::max(first, offset); k < steps - std::max(first, offset); ++k) {
-    int seen = 0;
-    double depth_sum = 0.0;
+  std::array<int, kLines> shift{};
+  for (int slope_index = -slope_count; slope_index <= slope_count; ++slope_index) {
     for (int line = 0; line < kLines; ++line) {
-      const double* row = &profile[static_cast<std::size_t>(line * steps)];
-      // The darkest of the three centre samples, so a seam between samples is not missed.
-      const double centre = std::min({row[k - 1], row[k], row[k + 1]});
-      const double left = row[k - offset];
-      const double right = row[k + offset];
-      if (centre < 0.0 || left < 0.0 || right < 0.0) continue;
-      const double valley = std::min(left, right) - centre;
-      if (valley >= options_.min_valley) {
-        ++seen;
-        depth_sum += valley;
-      }
+      const double s = (-0.4 + 0.8 * line / (kLines - 1)) * across;
+      shift[static_cast<std::size_t>(line)] = static_cast<int>(std::lround(slope_index * slope_step * s / kStep));
     }
-    if (seen >= options_.min_span_share * kLines && depth_sum / seen > strength) {
-      strength = depth_sum / seen;
-      position = -along / 2.0 + (k + 0.5) * kStep;
-      found = true;
+    for (int k = margin; k < steps - margin; ++k) {
+      int seen = 0;
+      double depth_sum = 0.0;
+      for (int line = 0; line < kLines; ++line) {
+        const int at = k + shift[static_cast<std::size_t>(line)];
+        if (at - offset < 0 || at + offset >= steps) continue;
+        const double* row = &profile[static_cast<std::size_t>(line * steps)];
+        // The darkest of the three centre samples, so a seam between samples is not missed.
+        const double centre = std::min({row[at - 1], row[at], row[at + 1]});
+        const double left = row[at - offset];
+        const double right = row[at + offset];
+        if (centre < 0.0 || left < 0.0 || right < 0.0) continue;
+        const double valley = std::min(left, right) - centre;
+        if (valley >= options_.min_valley) {
+          ++seen;
+          depth_sum += valley;
+        }
+      }
+      if (seen < options_.min_span_share * kLines) continue;
+      if (depth_sum / seen > strength) {
+        strength = depth_sum / seen;
+        position = -along / 2.0 + (k + 0.5) * kStep;
+        found = true;
+      }
     }
   }
   return found;

@@ -10,6 +10,7 @@ target_link_libraries(binpick_vision_testing PUBLIC binpick_vision PRIVATE binpi
 target_include_directories(binpick_vision_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 binpick_add_gtest(pipeline_test SOURCES pipeline_test.cpp DEPS binpick_vision_testing LABELS integration)
 binpick_add_gtest(edge_fit_test SOURCES edge_fit_test.cpp DEPS binpick_vision_testing LABELS unit)
+binpick_add_gtest(seam_split_test SOURCES seam_split_test.cpp DEPS binpick_vision_testing LABELS unit)
 binpick_add_gtest(fusion_test SOURCES fusion_test.cpp DEPS binpick_vision LABELS unit)
 binpick_add_gtest(ranking_test SOURCES ranking_test.cpp DEPS binpick_vision nlohmann_json::nlohmann_json LABELS unit)
 

@@ -173,6 +173,7 @@ struct SeamSplitOptions {
   double min_span_share = 0.8;     ///< share of the lines across the face on which the valley is seen
   double min_part_m = 0.05;        ///< each part must be at least this long
   int max_cuts = 4;                ///< most cuts per face
+  double max_slope_deg = 3.0;      ///< the seam may cross the face's axes this obliquely
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -184,6 +185,10 @@ struct SeamSplitOptions {
             schema::range(0.1, 1.0));
     v.field("min_part_m", min_part_m, "Each part of a cut face is at least this long (m).", schema::range(0.005, 1.0));
     v.field("max_cuts", max_cuts, "Most cuts made in one face.", schema::range(0, 20));
+    v.field("max_slope_deg", max_slope_deg,
+            "A seam may cross the face's axes this obliquely: the axes of a face of several boxes come from its "
+            "depth outline and are a degree or two off (deg).",
+            schema::range(0.0, 10.0));
   }
 };
 

@@ -1,0 +1,86 @@
+// SeamSplitter: one depth face over two boxes of the same height is cut along
+// the dark seam between them, also when the face's axes (from a coarse depth
+// outline) cross the seam a few degrees obliquely.
+#include <cmath>
+
+#include "synthetic_scene.hpp"
+#include <gtest/gtest.h>
+
+#include "binpick/vision/organized.hpp"
+
+namespace binpick::vision {
+namespace {
+
+using testing::flat_box;
+using testing::render_scene;
+using testing::Scene;
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Two 150 x 120 x 100 mm boxes touching along their short sides (1 mm gap), the pair turned by `yaw_deg`.
+Scene touching_pair(double yaw_deg) {
+  const double yaw = yaw_deg * kPi / 180.0;
+  const Eigen::Vector2d along(std::cos(yaw), std::sin(yaw));
+  const double half_pitch = (0.150 + 0.001) / 2.0;
+  return render_scene("touching pair", {flat_box(1, -half_pitch * along.x(), -half_pitch * along.y(), yaw_deg,
+                                                 {0.150, 0.120, 0.100}),
+                                        flat_box(2, half_pitch * along.x(), half_pitch * along.y(), yaw_deg,
+                                                 {0.150, 0.120, 0.100})});
+}
+
+/// The face a depth outline gives for the pair: one rectangle over both, its axes `turn_deg` off the boxes'.
+Face merged_face(const Scene& scene, double turn_deg) {
+  const Transform& T = scene.boxes.front().T_base_box;
+  Face face;
+  face.T_base_face.linear() = T.linear() * Eigen::AngleAxisd(turn_deg * kPi / 180.0, Eigen::Vector3d::UnitZ()).matrix();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& box : scene.boxes) centre += box.T_base_box.translation() / static_cast<double>(scene.boxes.size());
+  face.T_base_face.translation() = centre + T.linear().col(2) * (scene.boxes.front().size.z() / 2.0);
+  face.length_m = 0.301;
+  face.width_m = 0.120;
+  return face;
+}
+
+double distance_to_nearest_box_centre(const Face& part, const Scene& scene) {
+  double best = 1e9;
+  for (const auto& box : scene.boxes) {
+    const Eigen::Vector3d top = box.T_base_box.translation() + Eigen::Vector3d(0.0, 0.0, box.size.z() / 2.0);
+    best = std::min(best, (part.T_base_face.translation() - top).head<2>().norm());
+  }
+  return best;
+}
+
+TEST(SeamSplit, CutsAFaceOverTwoBoxesAtTheSeam) {
+  const Scene scene = touching_pair(15.0);
+  const std::vector<Face> parts =
+      SeamSplitter({}, scene.calibration).split(merged_face(scene, 0.0), scene.frames.rgb.bgr);
+  ASSERT_EQ(parts.size(), 2U);
+  for (const Face& part : parts) {
+    EXPECT_LT(distance_to_nearest_box_centre(part, scene), 0.003);
+    EXPECT_NEAR(part.length_m, 0.150, 0.003);
+    EXPECT_TRUE(part.rgb_outline);
+  }
+}
+
+TEST(SeamSplit, FindsASeamThatCrossesTheFaceAxesObliquely) {
+  const Scene scene = touching_pair(15.0);
+  const Face face = merged_face(scene, 2.5);
+  SeamSplitOptions straight_only;
+  straight_only.max_slope_deg = 0.0;
+  // Square to the face's axes the seam drifts 4 mm across the face: too far to be seen on enough lines.
+  EXPECT_EQ(SeamSplitter(straight_only, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
+  const std::vector<Face> parts = SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr);
+  ASSERT_EQ(parts.size(), 2U);
+  for (const Face& part : parts) EXPECT_LT(distance_to_nearest_box_centre(part, scene), 0.004);
+}
+
+TEST(SeamSplit, LeavesASingleBoxWhole) {
+  const Scene scene = render_scene("one box", {flat_box(1, 0.0, 0.0, 10.0, {0.250, 0.150, 0.100})});
+  Face face = merged_face(scene, 1.0);
+  face.length_m = 0.250;
+  face.width_m = 0.150;
+  EXPECT_EQ(SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
+}
+
+}  // namespace
+}  // namespace binpick::vision
