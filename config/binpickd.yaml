@@ -276,8 +276,9 @@ perception:
     segment_merge:
       # Join regions that lie on the same RGB segment and the same plane.
       enabled: true
-      # Regions outside any RGB segment are joined when on one plane and their grid boxes are this
-      # close. [0 to 50]
+      # Regions outside any RGB segment are joined when on one plane, their grid boxes are this
+      # close and nothing lower lies between their centres (else two boxes of one height would
+      # join). [0 to 50]
       max_gap_px: 4
       # A region belongs to the segment that this share of its labelled pixels carries. [0 to 1]
       min_label_share: 0.5

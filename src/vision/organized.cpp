@@ -227,10 +227,9 @@ int dominant_segment(const OrganizedCloud& cloud, const std::vector<int>& region
   return static_cast<int>(best - votes.begin());
 }
 
-bool SegmentMerger::gap_is_occluded(const OrganizedCloud& cloud, const Regions& regions,
-                                    const std::vector<Plane>& planes, int a, int b) const {
-  // Fragments of one face around a box lying on it: every pixel on the line
-  // between their centres is one of them, a hole, or something above their plane.
+SegmentMerger::GapCrossing SegmentMerger::cross_gap(const OrganizedCloud& cloud, const Regions& regions,
+                                                    const std::vector<Plane>& planes, int a, int b) const {
+  // What the straight line between the two regions' centres crosses besides them.
   const auto centre = [&](int r) {
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
     for (const int i : regions.pixels[static_cast<std::size_t>(r)])
@@ -240,19 +239,23 @@ bool SegmentMerger::gap_is_occluded(const OrganizedCloud& cloud, const Regions& 
   const Eigen::Vector2d ca = centre(a);
   const Eigen::Vector2d cb = centre(b);
   const int samples = static_cast<int>((cb - ca).norm()) + 1;
-  int above = 0;
+  GapCrossing crossing;
   for (int k = 0; k <= samples; ++k) {
     const Eigen::Vector2d q = ca + (cb - ca) * (static_cast<double>(k) / samples);
     const int i = cloud.index(static_cast<int>(std::lround(q.x())), static_cast<int>(std::lround(q.y())));
     const int id = regions.id[static_cast<std::size_t>(i)];
     if (id == a || id == b || !cloud.valid(static_cast<std::size_t>(i))) continue;
-    if (planes[static_cast<std::size_t>(a)].distance(cloud.points[static_cast<std::size_t>(i)].cast<double>()) <
-        options_.min_occluder_height_m) {
-      return false;
+    const double d =
+        planes[static_cast<std::size_t>(a)].distance(cloud.points[static_cast<std::size_t>(i)].cast<double>());
+    if (d >= options_.min_occluder_height_m) {
+      ++crossing.higher;
+    } else if (d >= -options_.max_offset_m) {
+      ++crossing.level;
+    } else {
+      ++crossing.lower;
     }
-    ++above;
   }
-  return above > 0;
+  return crossing;
 }
 
 int SegmentMerger::merge(const OrganizedCloud& cloud, int segment_count, const std::vector<Plane>& planes,
@@ -290,12 +293,17 @@ int SegmentMerger::merge(const OrganizedCloud& cloud, int segment_count, const s
       const bool same_segment = segment[a] >= 0 && segment[b] == segment[a];
       const bool unlabelled = segment[a] < 0 && segment[b] < 0;
       if (!same_segment && !unlabelled) continue;
-      if (unlabelled && (bounds[a] & bounds[b]).area() == 0 &&
-          !gap_is_occluded(cloud, regions, planes, static_cast<int>(a), static_cast<int>(b))) {
-        continue;
-      }
       if (std::abs(planes[a].normal.dot(planes[b].normal)) < cos_max) continue;
       if (std::abs(planes[a].distance(planes[b].centroid)) > options_.max_offset_m) continue;
+      if (unlabelled) {
+        // Fragments of one face: close together with nothing lower between them (two boxes of
+        // one height have the floor or a gap between them, however near their grid boxes are),
+        // or apart with only something higher between them (a box lying across the face).
+        const GapCrossing gap = cross_gap(cloud, regions, planes, static_cast<int>(a), static_cast<int>(b));
+        const bool near = (bounds[a] & bounds[b]).area() > 0;
+        const bool occluded = gap.higher > 0 && gap.level == 0;
+        if (gap.lower > 1 || !(near || occluded)) continue;  // one stray ToF pixel is no gap
+      }
       const std::size_t ra = find(a);
       const std::size_t rb = find(b);
       if (ra == rb) continue;

@@ -121,3 +121,26 @@ INSTANTIATE_TEST_SUITE_P(Scenes, FastProfileDefault, ::testing::ValuesIn(testing
 
 }  // namespace
 }  // namespace binpick::vision
+
+namespace binpick::vision {
+namespace {
+
+// Two boxes of the same height, apart on the floor but placed on a diagonal so
+// that their bounding boxes on the depth grid overlap: two faces, not one
+// (that one face was larger than either box and pointed the cup at the floor).
+TEST(FastProfileDefault, KeepsTwoBoxesOfOneHeightApartWhenTheirGridBoxesOverlap) {
+  using testing::flat_box;
+  const Scene scene = testing::render_scene("diagonal pair", {flat_box(1, -0.09, -0.06, 40.0, {0.20, 0.08, 0.10}),
+                                                              flat_box(2, 0.09, 0.06, 40.0, {0.20, 0.08, 0.10})});
+  Pipeline pipeline(low_noise_options(), scene.calibration);
+  const DetectionResult result = pipeline.detect(scene.frames);
+  ASSERT_TRUE(result.ok()) << result.termination;
+  const FrameEvaluation e = evaluate_frame(result.candidates, scene.truth);
+  print("diagonal pair", e, result);
+  EXPECT_EQ(e.true_positives, 2);
+  EXPECT_EQ(e.false_positives, 0);
+  for (const auto& m : e.matches) EXPECT_LE(m.centre_error_mm, 3.0) << "box " << m.box_id;
+}
+
+}  // namespace
+}  // namespace binpick::vision

@@ -22,10 +22,9 @@ Scene touching_pair(double yaw_deg) {
   const double yaw = yaw_deg * kPi / 180.0;
   const Eigen::Vector2d along(std::cos(yaw), std::sin(yaw));
   const double half_pitch = (0.150 + 0.001) / 2.0;
-  return render_scene("touching pair", {flat_box(1, -half_pitch * along.x(), -half_pitch * along.y(), yaw_deg,
-                                                 {0.150, 0.120, 0.100}),
-                                        flat_box(2, half_pitch * along.x(), half_pitch * along.y(), yaw_deg,
-                                                 {0.150, 0.120, 0.100})});
+  return render_scene("touching pair",
+                      {flat_box(1, -half_pitch * along.x(), -half_pitch * along.y(), yaw_deg, {0.150, 0.120, 0.100}),
+                       flat_box(2, half_pitch * along.x(), half_pitch * along.y(), yaw_deg, {0.150, 0.120, 0.100})});
 }
 
 /// The face a depth outline gives for the pair: one rectangle over both, its axes `turn_deg` off the boxes'.

@@ -141,7 +141,7 @@ class RegionGrower {
 /// same segment and whose planes agree become one region.
 struct SegmentMergeOptions {
   bool enabled = true;
-  int max_gap_px = 4;                    ///< without RGB segments: fragments whose grid boxes are this close
+  int max_gap_px = 4;  ///< without RGB segments: fragments whose grid boxes are this close (nothing lower between)
   double min_occluder_height_m = 0.005;  ///< or whose gap is filled by something at least this much higher
   double min_label_share = 0.5;          ///< a region belongs to the segment most of its labelled pixels carry
   double max_angle_deg = 5.0;            ///< the fragments' planes are parallel within this
@@ -151,7 +151,8 @@ struct SegmentMergeOptions {
   void describe(Visitor& v) {
     v.field("enabled", enabled, "Join regions that lie on the same RGB segment and the same plane.");
     v.field("max_gap_px", max_gap_px,
-            "Regions outside any RGB segment are joined when on one plane and their grid boxes are this close.",
+            "Regions outside any RGB segment are joined when on one plane, their grid boxes are this close and "
+            "nothing lower lies between their centres (else two boxes of one height would join).",
             schema::range(0, 50));
     v.field("min_label_share", min_label_share,
             "A region belongs to the segment that this share of its labelled pixels carries.", schema::range(0.0, 1.0));
@@ -217,8 +218,14 @@ class SegmentMerger {
   int merge(const OrganizedCloud& cloud, int segment_count, const std::vector<Plane>& planes, Regions& regions) const;
 
  private:
-  bool gap_is_occluded(const OrganizedCloud& cloud, const Regions& regions, const std::vector<Plane>& planes, int a,
-                       int b) const;
+  /// Pixels on the line between two regions' centres, by height against the first one's plane.
+  struct GapCrossing {
+    int higher = 0;  ///< at least min_occluder_height_m above
+    int level = 0;   ///< within max_offset_m below to min_occluder_height_m above
+    int lower = 0;   ///< more than max_offset_m below
+  };
+  GapCrossing cross_gap(const OrganizedCloud& cloud, const Regions& regions, const std::vector<Plane>& planes, int a,
+                        int b) const;
   SegmentMergeOptions options_;
 };
 
