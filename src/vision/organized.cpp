@@ -490,8 +490,10 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
   const int steps = static_cast<int>(along / kStep);
   const int offset = std::max(1, static_cast<int>(std::lround(options_.valley_offset_m / kStep)));
   std::vector<double> profile(static_cast<std::size_t>(steps * kLines));
+  // The sample lines run over the middle 80 % of the face, `across` its extent.
+  const auto line_offset = [&](int line) { return (-0.4 + 0.8 * line / (kLines - 1)) * across; };
   for (int line = 0; line < kLines; ++line) {
-    const double s = (-0.4 + 0.8 * line / (kLines - 1)) * across;
+    const double s = line_offset(line);
     for (int k = 0; k < steps; ++k) {
       const Eigen::Vector3d p = c + a * (-along / 2.0 + (k + 0.5) * kStep) + b * s;
       const Eigen::Vector3d q = T_rgb_base_ * p;
@@ -507,7 +509,7 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
   // seam is searched as a line that may cross the sample lines obliquely.
   const int first = static_cast<int>(options_.min_part_m / kStep);
   const int margin = std::max(first, offset) + 1;
-  const double max_slope = std::tan(options_.max_slope_deg * 3.14159265358979323846 / 180.0);
+  const double max_slope = std::tan(options_.max_slope_deg * kDegToRad);
   const double slope_step = 0.5 * kStep / (0.8 * across);  // half a sample across the whole span
   const int slope_count = static_cast<int>(std::floor(max_slope / slope_step));
   bool found = false;
@@ -515,8 +517,8 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
   std::array<int, kLines> shift{};
   for (int slope_index = -slope_count; slope_index <= slope_count; ++slope_index) {
     for (int line = 0; line < kLines; ++line) {
-      const double s = (-0.4 + 0.8 * line / (kLines - 1)) * across;
-      shift[static_cast<std::size_t>(line)] = static_cast<int>(std::lround(slope_index * slope_step * s / kStep));
+      shift[static_cast<std::size_t>(line)] =
+          static_cast<int>(std::lround(slope_index * slope_step * line_offset(line) / kStep));
     }
     for (int k = margin; k < steps - margin; ++k) {
       int seen = 0;
