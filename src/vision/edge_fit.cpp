@@ -120,16 +120,15 @@ WeightedPlane robust_plane(std::vector<WeightedPoint>& points, const Eigen::Vect
 EdgeFitter::EdgeFitter(const EdgeFitOptions& options, const CellCalibration& calibration)
     : options_(options),
       calibration_(calibration),
-      T_rgb_base_(calibration.T_rgb_depth * calibration.T_base_depth.inverse()),
+      T_rgb_base_(rgb_from_base(calibration)),
       T_base_rgb_(T_rgb_base_.inverse()),
       T_depth_base_(calibration.T_base_depth.inverse()) {
   schema::validate(options_, "perception.fast.edge_fit");
 }
 
 bool EdgeFitter::to_pixel(const Eigen::Vector3d& p, cv::Point2d& uv) const {
-  const Eigen::Vector3d q = T_rgb_base_ * p;
-  if (q.z() <= 0.0) return false;
-  const Eigen::Vector2d pixel = calibration_.rgb.project(q);
+  Eigen::Vector2d pixel;
+  if (!project_to_rgb(calibration_.rgb, T_rgb_base_, p, pixel)) return false;
   uv = {pixel.x(), pixel.y()};
   return true;
 }

@@ -29,6 +29,18 @@ Plane fit_plane(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3
   return plane;
 }
 
+Transform rgb_from_base(const CellCalibration& calibration) {
+  return calibration.T_rgb_depth * calibration.T_base_depth.inverse();
+}
+
+bool project_to_rgb(const CameraIntrinsics& rgb, const Transform& T_rgb_base, const Eigen::Vector3d& p,
+                    Eigen::Vector2d& uv) {
+  const Eigen::Vector3d q = T_rgb_base * p;
+  if (q.z() <= 0.0) return false;
+  uv = rgb.project(q);
+  return true;
+}
+
 bool back_project_onto_plane(const CameraIntrinsics& rgb, const Transform& T_rgb_base,
                              const std::vector<cv::Point2f>& pixels, const Plane& plane,
                              std::vector<Eigen::Vector3d>& out) {

@@ -370,17 +370,17 @@ Plane PlaneFitter::fit(const OrganizedCloud& cloud, const Regions& regions, int 
 FaceOutliner::FaceOutliner(const OutlineOptions& options, const CellCalibration& calibration)
     : options_(options),
       calibration_(calibration),
-      T_rgb_base_(calibration.T_rgb_depth * calibration.T_base_depth.inverse()),
+      T_rgb_base_(rgb_from_base(calibration)),
       depth_pixel_angle_(calibration.depth.fx > 0.0 ? 1.0 / calibration.depth.fx : 0.0) {}
 
 std::vector<cv::Point2f> FaceOutliner::project(const std::vector<Eigen::Vector3d>& base_points) const {
   std::vector<cv::Point2f> pixels;
   pixels.reserve(base_points.size());
   for (const auto& p : base_points) {
-    const Eigen::Vector3d q = T_rgb_base_ * p;
-    if (q.z() <= 0.0) continue;
-    const Eigen::Vector2d uv = calibration_.rgb.project(q);
-    pixels.emplace_back(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+    Eigen::Vector2d uv;
+    if (project_to_rgb(calibration_.rgb, T_rgb_base_, p, uv)) {
+      pixels.emplace_back(static_cast<float>(uv.x()), static_cast<float>(uv.y()));
+    }
   }
   return pixels;
 }
@@ -454,9 +454,7 @@ Face FaceOutliner::outline(const OrganizedCloud& cloud, const std::vector<int>& 
 }
 
 SeamSplitter::SeamSplitter(const SeamSplitOptions& options, const CellCalibration& calibration)
-    : options_(options),
-      calibration_(calibration),
-      T_rgb_base_(calibration.T_rgb_depth * calibration.T_base_depth.inverse()) {}
+    : options_(options), calibration_(calibration), T_rgb_base_(rgb_from_base(calibration)) {}
 
 namespace {
 
@@ -496,13 +494,9 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
     const double s = line_offset(line);
     for (int k = 0; k < steps; ++k) {
       const Eigen::Vector3d p = c + a * (-along / 2.0 + (k + 0.5) * kStep) + b * s;
-      const Eigen::Vector3d q = T_rgb_base_ * p;
-      double value = -1.0;
-      if (q.z() > 0.0) {
-        const Eigen::Vector2d uv = calibration_.rgb.project(q);
-        value = grey_at(bgr, uv.x(), uv.y());
-      }
-      profile[static_cast<std::size_t>(line * steps + k)] = value;
+      Eigen::Vector2d uv;
+      profile[static_cast<std::size_t>(line * steps + k)] =
+          project_to_rgb(calibration_.rgb, T_rgb_base_, p, uv) ? grey_at(bgr, uv.x(), uv.y()) : -1.0;
     }
   }
   // The face's axes come from a depth outline and can be off by a degree or two, so the

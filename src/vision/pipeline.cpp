@@ -39,7 +39,7 @@ cv::Rect bin_roi_in_rgb(const CellCalibration& calibration) {
   const cv::Rect whole(0, 0, calibration.rgb.width, calibration.rgb.height);
   if (!calibration.bin || calibration.rgb.fx <= 0.0) return whole;
   const BinGeometry& bin = *calibration.bin;
-  const Transform T_rgb_bin = calibration.T_rgb_depth * calibration.T_base_depth.inverse() * bin.T_base_bin;
+  const Transform T_rgb_bin = rgb_from_base(calibration) * bin.T_base_bin;
   double u_lo = 1e9, v_lo = 1e9, u_hi = -1e9, v_hi = -1e9;
   for (int corner = 0; corner < 8; ++corner) {
     const Eigen::Vector3d p((corner & 1 ? 0.5 : -0.5) * bin.size.x(), (corner & 2 ? 0.5 : -0.5) * bin.size.y(),

@@ -24,9 +24,8 @@ using namespace binpick;
 
 namespace {
 
-cv::Point2f project_base(const CellCalibration& calibration, const Eigen::Vector3d& p) {
-  const Eigen::Vector3d q = calibration.T_rgb_depth * (calibration.T_base_depth.inverse() * p);
-  const Eigen::Vector2d uv = calibration.rgb.project(q);
+cv::Point2f project_base(const CameraIntrinsics& rgb, const Transform& T_rgb_base, const Eigen::Vector3d& p) {
+  const Eigen::Vector2d uv = rgb.project(T_rgb_base * p);
   return {static_cast<float>(uv.x()), static_cast<float>(uv.y())};
 }
 
@@ -36,10 +35,10 @@ cv::Mat overlay(const cv::Mat& bgr, const vision::DetectionResult& result, const
   cv::Mat out =
       bgr.empty() ? cv::Mat(calibration.rgb.height, calibration.rgb.width, CV_8UC3, cv::Scalar::all(0)) : bgr.clone();
   cv::Mat fill = out.clone();
+  std::vector<std::vector<cv::Point>> polygons(result.candidates.size());
   for (std::size_t rank = 0; rank < result.candidates.size(); ++rank) {
-    const auto& c = result.candidates[rank];
-    std::vector<cv::Point> polygon;
-    for (const auto& p : c.mask_rgb_polygon) polygon.emplace_back(cvRound(p.x), cvRound(p.y));
+    std::vector<cv::Point>& polygon = polygons[rank];
+    for (const auto& p : result.candidates[rank].mask_rgb_polygon) polygon.emplace_back(cvRound(p.x), cvRound(p.y));
     if (polygon.size() >= 3) {
       cv::fillPoly(fill, std::vector<std::vector<cv::Point>>{polygon},
                    rank == 0 ? cv::Scalar(0, 200, 0) : cv::Scalar(200, 120, 0));
@@ -47,10 +46,10 @@ cv::Mat overlay(const cv::Mat& bgr, const vision::DetectionResult& result, const
   }
   cv::addWeighted(fill, 0.35, out, 0.65, 0.0, out);
   const double thickness = std::max(2.0, out.cols / 700.0);
+  const Transform T_rgb_base = vision::rgb_from_base(calibration);
   for (std::size_t rank = 0; rank < result.candidates.size(); ++rank) {
     const auto& c = result.candidates[rank];
-    std::vector<cv::Point> polygon;
-    for (const auto& p : c.mask_rgb_polygon) polygon.emplace_back(cvRound(p.x), cvRound(p.y));
+    const std::vector<cv::Point>& polygon = polygons[rank];
     if (polygon.size() >= 2) {
       cv::polylines(out, std::vector<std::vector<cv::Point>>{polygon}, true, cv::Scalar(255, 255, 255),
                     static_cast<int>(thickness));
@@ -58,9 +57,9 @@ cv::Mat overlay(const cv::Mat& bgr, const vision::DetectionResult& result, const
     const Transform tool = tool_pose_from_face(c.T_base_face, reference_yaw_rad);
     const Eigen::Vector3d origin = tool.translation();
     const double axis_m = std::min(0.06, c.face_width_m / 2.0);
-    const cv::Point2f o = project_base(calibration, origin);
-    const cv::Point2f x = project_base(calibration, origin + tool.linear().col(0) * axis_m);
-    const cv::Point2f y = project_base(calibration, origin + tool.linear().col(1) * axis_m);
+    const cv::Point2f o = project_base(calibration.rgb, T_rgb_base, origin);
+    const cv::Point2f x = project_base(calibration.rgb, T_rgb_base, origin + tool.linear().col(0) * axis_m);
+    const cv::Point2f y = project_base(calibration.rgb, T_rgb_base, origin + tool.linear().col(1) * axis_m);
     cv::arrowedLine(out, o, x, cv::Scalar(0, 0, 255), static_cast<int>(thickness), cv::LINE_AA, 0, 0.15);
     cv::arrowedLine(out, o, y, cv::Scalar(0, 255, 0), static_cast<int>(thickness), cv::LINE_AA, 0, 0.15);
     cv::circle(out, o, static_cast<int>(thickness * 2), cv::Scalar(255, 0, 0), cv::FILLED);

@@ -36,6 +36,13 @@ struct Plane {
 /// Least-squares plane (PCA) of points; the normal is turned towards `up`.
 Plane fit_plane(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& up);
 
+/// The robot base frame as seen from the cell's RGB camera.
+Transform rgb_from_base(const CellCalibration& calibration);
+
+/// The RGB pixel of base point `p` (camera `rgb`, at `T_rgb_base`); false when it lies behind the camera.
+bool project_to_rgb(const CameraIntrinsics& rgb, const Transform& T_rgb_base, const Eigen::Vector3d& p,
+                    Eigen::Vector2d& uv);
+
 /// The base-frame points where the rays of RGB `pixels` (camera `rgb`, at `T_rgb_base`) meet
 /// `plane`; false when a ray runs along it or meets it behind the camera.
 bool back_project_onto_plane(const CameraIntrinsics& rgb, const Transform& T_rgb_base,
