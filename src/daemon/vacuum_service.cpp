@@ -96,10 +96,8 @@ std::string VacuumService::handle_line(const std::string& line) {
       if (decision.success()) {
         // The scanner sees the box as it hangs from the cup, before it leaves the world.
         view = world.render_barcode_view(decision.box_id, static_cast<int>(grip->pick_id));
-        for (const sim::Box& box : world.boxes()) {
-          if (box.id == decision.box_id) barcode = box.barcode;
-        }
-        world.pick(pose);
+        barcode = world.find(decision.box_id)->barcode;
+        world.remove_box(decision.box_id);  // the grip is judged: the box leaves the world
         if (changed_) {
           try {
             changed_(world.boxes());
