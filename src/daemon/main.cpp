@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "daemon.hpp"
 #include <spdlog/spdlog.h>
 
 #include "binpick/cell/state_machine.hpp"
@@ -11,7 +12,6 @@
 #include "binpick/core/logging.hpp"
 #include "binpick/core/version.hpp"
 #include "binpick/sensors/emulation/emulated_sensors.hpp"
-#include "daemon.hpp"
 
 namespace {
 

@@ -1,5 +1,6 @@
 #include "status_http.hpp"
 
+#include "listen.hpp"
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <spdlog/spdlog.h>
@@ -62,18 +63,8 @@ class Session : public std::enable_shared_from_this<Session> {
 
 StatusHttpServer::StatusHttpServer(asio::io_context& io, const std::string& host, int port, Provider provider)
     : acceptor_(io), provider_(std::move(provider)) {
-  try {
-    const tcp::endpoint endpoint(asio::ip::make_address(host), static_cast<unsigned short>(port));
-    acceptor_.open(endpoint.protocol());
-    acceptor_.set_option(asio::socket_base::reuse_address(true));
-    acceptor_.bind(endpoint);
-    acceptor_.listen();
-  } catch (const std::exception& error) {
-    throw std::runtime_error("status page: cannot listen on " + host + ":" + std::to_string(port) + ": " +
-                             error.what());
-  }
-  port_ = acceptor_.local_endpoint().port();
-  spdlog::info("status page on http://{}:{}/status", host, port_);
+  const std::uint16_t bound = listen_on(acceptor_, host, port, "status page");
+  spdlog::info("status page on http://{}:{}/status", host, bound);
   accept();
 }
 

@@ -6,7 +6,6 @@
 #include <functional>
 #include <memory>
 #include <string>
-
 #include <utility>  // before Boost.Asio: its awaitable.hpp uses std::exchange
 
 #include <boost/asio.hpp>
@@ -19,14 +18,12 @@ class StatusHttpServer {
   /// Binds host:port (throws naming them on failure) and serves on `io`.
   StatusHttpServer(boost::asio::io_context& io, const std::string& host, int port, Provider provider);
   ~StatusHttpServer();
-  std::uint16_t port() const { return port_; }
   void stop();
 
  private:
   void accept();
   boost::asio::ip::tcp::acceptor acceptor_;
   Provider provider_;
-  std::uint16_t port_ = 0;
 };
 
 }  // namespace binpick::daemon

@@ -1,5 +1,6 @@
 #include "vacuum_service.hpp"
 
+#include "listen.hpp"
 #include <spdlog/spdlog.h>
 
 #include "binpick/robot/vacuum_line.hpp"
@@ -44,20 +45,10 @@ class Connection : public std::enable_shared_from_this<Connection> {
 
 VacuumService::VacuumService(sim::SimulatedFrameSource& source, const std::string& host, int port, WorldChanged changed)
     : source_(source), changed_(std::move(changed)), acceptor_(io_) {
-  try {
-    const tcp::endpoint endpoint(asio::ip::make_address(host), static_cast<unsigned short>(port));
-    acceptor_.open(endpoint.protocol());
-    acceptor_.set_option(asio::socket_base::reuse_address(true));
-    acceptor_.bind(endpoint);
-    acceptor_.listen();
-  } catch (const std::exception& error) {
-    throw std::runtime_error("vacuum service: cannot listen on " + host + ":" + std::to_string(port) + ": " +
-                             error.what());
-  }
-  port_ = acceptor_.local_endpoint().port();
+  const std::uint16_t bound = listen_on(acceptor_, host, port, "vacuum service");
   accept();
   thread_ = std::thread([this] { io_.run(); });
-  spdlog::info("virtual cell: vacuum line service on {}:{}", host, port_);
+  spdlog::info("virtual cell: vacuum line service on {}:{}", host, bound);
 }
 
 VacuumService::~VacuumService() {

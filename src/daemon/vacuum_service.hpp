@@ -45,7 +45,6 @@ class VacuumService {
   VacuumService(const VacuumService&) = delete;
   VacuumService& operator=(const VacuumService&) = delete;
 
-  std::uint16_t port() const { return port_; }
   /// The barcode-zone image of the box held for `pick_id` (empty when none or no barcode).
   cv::Mat barcode_view(std::uint32_t pick_id) const;
   VacuumStats stats() const;
@@ -64,7 +63,6 @@ class VacuumService {
   WorldChanged changed_;
   boost::asio::io_context io_;
   boost::asio::ip::tcp::acceptor acceptor_;
-  std::uint16_t port_ = 0;
   mutable std::mutex mutex_;
   std::map<std::uint32_t, cv::Mat> views_;
   std::map<int, int> grips_per_box_;               ///< box id -> grips that landed on it
