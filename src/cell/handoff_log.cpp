@@ -1,9 +1,5 @@
 #include "binpick/cell/handoff_log.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -13,8 +9,11 @@
 #include <system_error>
 #include <vector>
 
+#include <fcntl.h>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "binpick/core/durable_file.hpp"
 
@@ -27,10 +26,6 @@ namespace {
 
 constexpr const char* kLogName = "handoff.jsonl";
 constexpr const char* kOutstandingName = "outstanding.json";
-
-[[noreturn]] void fail(const std::string& what, const fs::path& path) {
-  throw std::runtime_error(what + " " + path.string() + ": " + std::strerror(errno));
-}
 
 std::string read_file(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -121,7 +116,8 @@ HandoffRecord handoff_record_from_json(const std::string& line) {
 HandoffLog::HandoffLog(HandoffLogOptions options) : options_(std::move(options)), directory_(options_.directory) {
   std::error_code error;
   fs::create_directories(directory_, error);
-  if (error) throw std::runtime_error("cannot create the handoff log folder " + directory_.string() + ": " + error.message());
+  if (error)
+    throw std::runtime_error("cannot create the handoff log folder " + directory_.string() + ": " + error.message());
   recover();
   open_current();
 }
@@ -135,7 +131,7 @@ fs::path HandoffLog::current_file() const { return directory_ / kLogName; }
 void HandoffLog::open_current() {
   const fs::path path = current_file();
   fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) fail("cannot open the handoff log", path);
+  if (fd_ < 0) fail_with_errno("cannot open the handoff log", path);
 }
 
 void HandoffLog::recover() {
@@ -147,7 +143,7 @@ void HandoffLog::recover() {
     const auto end = text.find_last_of('\n');
     const size_t keep = end == std::string::npos ? 0 : end + 1;
     if (keep != text.size()) {
-      if (::truncate(path.c_str(), static_cast<off_t>(keep)) != 0) fail("cannot cut the torn line of", path);
+      if (::truncate(path.c_str(), static_cast<off_t>(keep)) != 0) fail_with_errno("cannot cut the torn line of", path);
       stats_.cut_torn_line = true;
       spdlog::warn("handoff log {}: cut a torn last line ({} bytes)", path.string(), text.size() - keep);
     }
@@ -218,7 +214,7 @@ void HandoffLog::append(const HandoffRecord& record) {
   // One write() of the whole line: O_APPEND keeps lines whole even if another
   // process appends, and the fsync makes it durable before we answer the robot.
   write_all(fd_, to_json_line(record) + "\n", current_file());
-  if (::fsync(fd_) != 0) fail("cannot fsync", current_file());
+  if (::fsync(fd_) != 0) fail_with_errno("cannot fsync", current_file());
   clear_outstanding(record.pick_id);
 }
 
@@ -232,7 +228,7 @@ void HandoffLog::clear_outstanding(std::uint32_t pick_id) {
 
 void HandoffLog::rotate_if_needed() {
   struct stat info {};
-  if (::fstat(fd_, &info) != 0) fail("cannot stat", current_file());
+  if (::fstat(fd_, &info) != 0) fail_with_errno("cannot stat", current_file());
   if (static_cast<double>(info.st_size) < options_.rotate_megabytes * 1024.0 * 1024.0) return;
   ::close(fd_);
   fd_ = -1;

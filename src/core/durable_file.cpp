@@ -9,11 +9,9 @@
 
 namespace binpick {
 
-namespace {
-[[noreturn]] void fail(const std::string& what, const std::filesystem::path& path) {
+void fail_with_errno(const std::string& what, const std::filesystem::path& path) {
   throw std::runtime_error(what + " " + path.string() + ": " + std::strerror(errno));
 }
-}  // namespace
 
 void write_all(int fd, const std::string& data, const std::filesystem::path& path) {
   size_t written = 0;
@@ -21,7 +19,7 @@ void write_all(int fd, const std::string& data, const std::filesystem::path& pat
     const ssize_t n = ::write(fd, data.data() + written, data.size() - written);
     if (n < 0) {
       if (errno == EINTR) continue;
-      fail("cannot write", path);
+      fail_with_errno("cannot write", path);
     }
     written += static_cast<size_t>(n);
   }
@@ -38,7 +36,7 @@ void fsync_directory(const std::filesystem::path& directory) {
 void write_file_atomically(const std::filesystem::path& path, const std::string& data) {
   const std::filesystem::path temporary = path.string() + ".tmp";
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail("cannot create", temporary);
+  if (fd < 0) fail_with_errno("cannot create", temporary);
   try {
     write_all(fd, data, temporary);
   } catch (...) {
@@ -47,10 +45,10 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   }
   if (::fsync(fd) != 0) {
     ::close(fd);
-    fail("cannot fsync", temporary);
+    fail_with_errno("cannot fsync", temporary);
   }
   ::close(fd);
-  if (::rename(temporary.c_str(), path.c_str()) != 0) fail("cannot rename onto", path);
+  if (::rename(temporary.c_str(), path.c_str()) != 0) fail_with_errno("cannot rename onto", path);
   fsync_directory(path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path());
 }
 

@@ -8,6 +8,9 @@
 
 namespace binpick {
 
+/// Throws std::runtime_error "<what> <path>: <the system's reason for errno>".
+[[noreturn]] void fail_with_errno(const std::string& what, const std::filesystem::path& path);
+
 /// Writes all of `data` to `fd` (retrying short writes and EINTR); `path` names it in errors.
 void write_all(int fd, const std::string& data, const std::filesystem::path& path);
 
