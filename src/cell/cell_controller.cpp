@@ -47,8 +47,11 @@ bool CellController::apply(SceneEvent event) {
     spdlog::debug("cell: scene {} ignores {}", to_string(scene_), to_string(event));
     return false;
   }
-  if (*next != scene_)
+  if (*next != scene_) {
     spdlog::debug("cell: scene {} -> {} on {}", to_string(scene_), to_string(*next), to_string(event));
+    // When it concluded EMPTY or NO_PICK: a relook is due relook_s later.
+    if (*next == SceneState::empty || *next == SceneState::no_pick) concluded_at_ = std::chrono::steady_clock::now();
+  }
   scene_ = *next;
   changed_.notify_all();
   return true;
@@ -299,7 +302,6 @@ void CellController::on_captured(std::uint64_t generation, CaptureResult capture
     boxes_seen_ = 0;
     candidates_.clear();
     apply(SceneEvent::end_of_data);
-    concluded_at_ = std::chrono::steady_clock::now();
     spdlog::info("cell: the recording has ended; reporting the bin empty");
     return;
   }
@@ -365,7 +367,6 @@ void CellController::on_detected(std::uint64_t generation, vision::DetectionResu
                            : std::to_string(candidates_.size()) + " boxes left, all set aside after failed picks";
     apply(SceneEvent::detected_unpickable);
   }
-  if (scene_ == SceneState::empty || scene_ == SceneState::no_pick) concluded_at_ = std::chrono::steady_clock::now();
   spdlog::info("cell: detection {:.1f} ms: {} boxes seen, {} offerable ({})", last_detection_ms_, boxes_seen_,
                offer.size(), result.termination);
 }
