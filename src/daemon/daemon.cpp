@@ -28,10 +28,8 @@ using nlohmann::json;
 
 struct Daemon::Parts {
   config::Config config;
-  config::DaemonCommandLine command_line;
   asio::io_context io;
   std::unique_ptr<FrameSource> source;
-  sim::SimulatedFrameSource* sim_source = nullptr;  // set in the virtual cell
   std::unique_ptr<VacuumService> vacuum;
   std::unique_ptr<vision::Pipeline> pipeline;
   std::unique_ptr<cell::HandoffLog> log;
@@ -119,23 +117,22 @@ std::string Daemon::Parts::status_json() const {
 Daemon::Daemon(config::Config config, config::DaemonCommandLine command_line) : parts_(std::make_unique<Parts>()) {
   Parts& p = *parts_;
   p.config = std::move(config);
-  p.command_line = std::move(command_line);
   const config::Config& c = p.config;
 
   p.source = make_source(c);
   p.source->configure();
   p.source->start();
   spdlog::info("frames from {}", p.source->name());
-  p.sim_source = dynamic_cast<sim::SimulatedFrameSource*>(p.source.get());
-  if (p.sim_source) {
+  auto* const sim_source = dynamic_cast<sim::SimulatedFrameSource*>(p.source.get());  // the virtual cell
+  if (sim_source) {
     VacuumService::WorldChanged persist;
     if (!c.cell.virtual_world_file.empty()) {
       const std::filesystem::path file = c.cell.virtual_world_file;
       persist = [file](const std::vector<sim::Box>& boxes) { sim::save_world_boxes(file, boxes); };
-      std::lock_guard world_lock(p.sim_source->world_mutex());
-      persist(p.sim_source->world()->boxes());
+      std::lock_guard world_lock(sim_source->world_mutex());
+      persist(sim_source->world()->boxes());
     }
-    p.vacuum = std::make_unique<VacuumService>(*p.sim_source, c.cell.vacuum_host, c.cell.vacuum_port, persist);
+    p.vacuum = std::make_unique<VacuumService>(*sim_source, c.cell.vacuum_host, c.cell.vacuum_port, persist);
   }
 
   p.pipeline = std::make_unique<vision::Pipeline>(c.perception, p.source->calibration());
@@ -170,8 +167,8 @@ Daemon::Daemon(config::Config config, config::DaemonCommandLine command_line) : 
                                                   std::move(detector), std::move(reader), *p.log);
   p.server = std::make_unique<robot::RobotServer>(c.robot, *p.cell, p.io);
   p.server->start();
-  if (p.command_line.http) {
-    p.status_page = std::make_unique<StatusHttpServer>(p.io, p.command_line.http->host, p.command_line.http->port,
+  if (command_line.http) {
+    p.status_page = std::make_unique<StatusHttpServer>(p.io, command_line.http->host, command_line.http->port,
                                                        [&p] { return p.status_json(); });
   }
 }

@@ -575,10 +575,15 @@ class RobotSim::Program {
 
   // ---- The vacuum sensor, from the virtual cell's world ----
 
+  /// Connects the vacuum line; throws SocketError when the service does not answer.
+  void open_vacuum_line() {
+    const auto [host, port] = split_host_port(o_.vacuum, "--vacuum");
+    vacuum_.connect(host, port, o_.connect_timeout_s);
+  }
+
   void connect_vacuum() {
     try {
-      const auto [host, port] = split_host_port(o_.vacuum, "--vacuum");
-      vacuum_.connect(host, port, o_.connect_timeout_s);
+      open_vacuum_line();
     } catch (const std::exception& e) {
       throw ProgramStop{"vacuum_error", std::string("vacuum service: ") + e.what()};
     }
@@ -612,8 +617,7 @@ class RobotSim::Program {
         sleep_real(backoff);
         backoff = std::min(5.0, std::max(0.01, backoff * 2.0));
         try {
-          const auto [host, port] = split_host_port(o_.vacuum, "--vacuum");
-          vacuum_.connect(host, port, o_.connect_timeout_s);
+          open_vacuum_line();
         } catch (const SocketError&) {
           // counted as this attempt; the next one tries again
         }
@@ -622,19 +626,17 @@ class RobotSim::Program {
   }
 
   vacuum::Reply vacuum_exchange_once(const std::string& line) {
-    {
-      if (!vacuum_.connected()) throw SocketError(SocketError::Kind::closed, "not connected");
-      vacuum_.send(line);
-      const std::string answer = vacuum_.receive_line(o_.receive_timeout_s, vacuum::kMaxLine);
-      auto parsed = vacuum::parse_reply(answer);
-      if (auto* error = std::get_if<vacuum::ParseError>(&parsed)) {
-        throw ProgramStop{"vacuum_error", "vacuum service answered '" + answer + "': " + error->message};
-      }
-      if (const auto* err = std::get_if<vacuum::Err>(&std::get<vacuum::Reply>(parsed))) {
-        throw ProgramStop{"vacuum_error", "vacuum service: ERR " + err->reason};
-      }
-      return std::get<vacuum::Reply>(parsed);
+    if (!vacuum_.connected()) throw SocketError(SocketError::Kind::closed, "not connected");
+    vacuum_.send(line);
+    const std::string answer = vacuum_.receive_line(o_.receive_timeout_s, vacuum::kMaxLine);
+    auto parsed = vacuum::parse_reply(answer);
+    if (auto* error = std::get_if<vacuum::ParseError>(&parsed)) {
+      throw ProgramStop{"vacuum_error", "vacuum service answered '" + answer + "': " + error->message};
     }
+    if (const auto* err = std::get_if<vacuum::Err>(&std::get<vacuum::Reply>(parsed))) {
+      throw ProgramStop{"vacuum_error", "vacuum service: ERR " + err->reason};
+    }
+    return std::get<vacuum::Reply>(parsed);
   }
 
   // ---- Time ----
