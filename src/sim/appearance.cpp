@@ -28,9 +28,9 @@ std::vector<bool> modules_of(const Box& box) {
 
 // Label size in metres (along the bars' normal, along the bars).
 cv::Size2d label_size(const Box& box, const SceneOptions& options) {
-  const cv::Mat probe = draw_barcode_label(modules_of(box), box.barcode, 1, kBarHeightModules);
+  const cv::Size modules = barcode_label_size(modules_of(box).size(), 1, kBarHeightModules);
   const double module = options.barcode_module_mm / 1000.0;
-  return {probe.cols * module, probe.rows * module};
+  return {modules.width * module, modules.height * module};
 }
 
 std::optional<bool> label_fit(const Box& box, int face, const cv::Size2d& size) {
@@ -176,10 +176,11 @@ std::shared_ptr<const Appearance> make_appearance(const Box& box, const SceneOpt
   if (!faces.empty()) {
     const cv::Mat grey = draw_barcode_label(modules_of(box), box.barcode, kLabelPixelsPerModule, kBarHeightModules);
     const double metres_per_pixel = options.barcode_module_mm / 1000.0 / kLabelPixelsPerModule;
+    const cv::Size2d size = label_size(box, options);
     for (int face : faces) {
       Label label;
       label.grey = grey;
-      label.turned = *label_fit(box, face, label_size(box, options));
+      label.turned = *label_fit(box, face, size);
       label.width = (label.turned ? grey.rows : grey.cols) * metres_per_pixel;
       label.height = (label.turned ? grey.cols : grey.rows) * metres_per_pixel;
       const double room_u = face_extent(box, face, true) / 2.0 - label.width / 2.0 - kLabelMargin;

@@ -129,14 +129,25 @@ std::vector<bool> encode_code128(const std::string& text) {
   return modules;
 }
 
+namespace {
+constexpr int kQuietModules = 11;  ///< each side of the bars
+constexpr int kTextModules = 12;   ///< height of the human-readable line
+}  // namespace
+
+cv::Size barcode_label_size(std::size_t module_count, int pixels_per_module, double bar_height_modules) {
+  const int bars = static_cast<int>(bar_height_modules * pixels_per_module);
+  return {(static_cast<int>(module_count) + 2 * kQuietModules) * pixels_per_module,
+          bars + (kTextModules + 6) * pixels_per_module};
+}
+
 cv::Mat draw_barcode_label(const std::vector<bool>& modules, const std::string& text, int pixels_per_module,
                            double bar_height_modules) {
-  const int quiet = 11;
-  const int text_modules = 12;
-  const int width = (static_cast<int>(modules.size()) + 2 * quiet) * pixels_per_module;
+  const int quiet = kQuietModules;
+  const int text_modules = kTextModules;
+  const cv::Size label_size = barcode_label_size(modules.size(), pixels_per_module, bar_height_modules);
+  const int width = label_size.width;
   const int bars = static_cast<int>(bar_height_modules * pixels_per_module);
-  const int height = bars + (text_modules + 6) * pixels_per_module;
-  cv::Mat label(height, width, CV_8UC1, cv::Scalar(250));
+  cv::Mat label(label_size, CV_8UC1, cv::Scalar(250));
   for (std::size_t m = 0; m < modules.size(); ++m) {
     if (!modules[m]) continue;
     const int x = (quiet + static_cast<int>(m)) * pixels_per_module;

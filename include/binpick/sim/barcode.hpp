@@ -20,6 +20,9 @@ std::vector<bool> encode_ean13(const std::string& digits);
 /// otherwise (printable ASCII 32..126); throws std::invalid_argument on other characters.
 std::vector<bool> encode_code128(const std::string& text);
 
+/// The size in pixels of the label draw_barcode_label() draws for `module_count` modules.
+cv::Size barcode_label_size(std::size_t module_count, int pixels_per_module, double bar_height_modules);
+
 /// A white label with the bars, the quiet zones and the human-readable text,
 /// `pixels_per_module` pixels per module; 8-bit grey.
 cv::Mat draw_barcode_label(const std::vector<bool>& modules, const std::string& text, int pixels_per_module,
