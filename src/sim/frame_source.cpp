@@ -38,8 +38,7 @@ CaptureResult SimulatedFrameSource::capture(std::chrono::milliseconds) {
   const auto stamp = static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count());
   std::lock_guard<std::mutex> lock(mutex_);
   try {
-    result.frames = world_->render(frame_index_, stamp);
-    result.frames.name = std::to_string(frame_index_);
+    result.frames = world_->render(frame_index_, stamp);  // named by its index
     ++frame_index_;
     result.status = CaptureStatus::ok;
   } catch (const std::exception& e) {

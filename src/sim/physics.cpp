@@ -169,15 +169,10 @@ double lean_friction_needed(const Box& box, const Eigen::Vector3d& contact, cons
   // by a frictionless push along `contact_normal` (the conservative case).
   // Moments about P in the vertical plane of the lean give the prop's force;
   // its horizontal share must be carried by floor friction.
-  const auto points = corners(box);
-  Eigen::Vector3d pivot = points[0];
-  for (const Eigen::Vector3d& c : points) {
-    if (c.z() < pivot.z() - 1e-9) pivot = c;
-  }
-  // Average the floor edge (two lowest corners) so the pivot lies on the lean plane.
-  std::array<Eigen::Vector3d, 8> sorted = points;
+  // The pivot is the middle of the floor edge (the two lowest corners), so that it lies on the lean plane.
+  std::array<Eigen::Vector3d, 8> sorted = corners(box);
   std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.z() < b.z(); });
-  pivot = (sorted[0] + sorted[1]) / 2.0;
+  const Eigen::Vector3d pivot = (sorted[0] + sorted[1]) / 2.0;
   const Eigen::Vector3d centre = box.T_bin_box.translation();
   Eigen::Vector2d horizontal(contact.x() - pivot.x(), contact.y() - pivot.y());
   if (horizontal.norm() < 1e-9) return std::numeric_limits<double>::infinity();
@@ -206,14 +201,14 @@ void update_supports(std::vector<Box>& boxes) {
   }
 }
 
-namespace {
-
 bool collides(const Box& box, const std::vector<Box>& boxes) {
   for (const Box& other : boxes) {
     if (other.id != box.id && penetration(box, other) > kContactTolerance) return true;
   }
   return false;
 }
+
+namespace {
 
 // Lowers an upright box at xy; nullopt when it would land on a leaning box,
 // leave the bin or hit something.
@@ -231,9 +226,9 @@ std::optional<Rest> try_drop(const Box& box, const Eigen::Vector2d& xy, const st
 
 }  // namespace
 
-SettleReport settle(std::vector<Box>& boxes, const BinWalls& walls, double friction) {
+SettleReport settle(std::vector<Box>& boxes, const BinWalls& walls) {
+  // Leaning boxes are only ever laid down here: their friction was checked when they were placed.
   SettleReport report;
-  (void)friction;  // leaning boxes are only ever laid down here; their friction was checked when they were placed
   auto exists = [&](int id) {
     return std::any_of(boxes.begin(), boxes.end(), [id](const Box& b) { return b.id == id; });
   };
@@ -315,7 +310,6 @@ SettleReport settle(std::vector<Box>& boxes, const BinWalls& walls, double frict
     }
     if (!changed) break;
   }
-  update_supports(boxes);
   return report;
 }
 

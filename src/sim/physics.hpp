@@ -59,8 +59,12 @@ double lean_friction_needed(const Box& box, const Eigen::Vector3d& contact, cons
 
 /// Settles every box whose support was lost, lowest first: drops upright
 /// boxes, lays down leaning boxes whose prop is gone, and slides toppling
-/// boxes off their support until they rest stably.
-SettleReport settle(std::vector<Box>& boxes, const BinWalls& walls, double friction);
+/// boxes off their support until they rest stably. rests_on is left for the
+/// caller's update_supports() (the World runs it after every change).
+SettleReport settle(std::vector<Box>& boxes, const BinWalls& walls);
+
+/// True when `box` overlaps another of `boxes` (itself, by id, excepted) beyond the contact tolerance.
+bool collides(const Box& box, const std::vector<Box>& boxes);
 
 /// Recomputes rests_on of every upright box from contact (leaning boxes keep theirs).
 void update_supports(std::vector<Box>& boxes);

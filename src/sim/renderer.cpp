@@ -327,6 +327,18 @@ std::shared_ptr<const std::vector<cv::Vec2f>> ray_table(const CameraIntrinsics& 
 
 }  // namespace
 
+CameraIntrinsics pinhole(int width, int height, double hfov_deg, double vfov_deg, const std::vector<double>& dist) {
+  CameraIntrinsics camera;
+  camera.width = width;
+  camera.height = height;
+  camera.fx = (width / 2.0) / std::tan(deg_to_rad(hfov_deg) / 2.0);
+  camera.fy = vfov_deg > 0.0 ? (height / 2.0) / std::tan(deg_to_rad(vfov_deg) / 2.0) : camera.fx;
+  camera.cx = (width - 1) / 2.0;
+  camera.cy = (height - 1) / 2.0;
+  for (std::size_t i = 0; i < 5 && i < dist.size(); ++i) camera.dist[i] = dist[i];
+  return camera;
+}
+
 View make_view(const CameraIntrinsics& camera, const Transform& T_cam_bin, int samples) {
   View view;
   view.camera = camera;
@@ -359,11 +371,12 @@ IdRaster rasterize(const std::vector<RenderObject>& objects, const View& view) {
 }
 
 SceneRenderer::SceneRenderer(const SimOptions& options, const BinGeometry& bin, const CellCalibration& calibration)
-    : options_(options), bin_(bin), T_bin_base_(bin.T_base_bin.inverse()) {
+    : options_(options), bin_(bin) {
+  const Transform T_bin_base = bin.T_base_bin.inverse();
   const Transform T_base_tof = calibration.T_base_depth;
   const Transform T_base_rgb = calibration.T_base_depth * calibration.T_rgb_depth.inverse();
-  rgb_view_ = make_view(calibration.rgb, (T_bin_base_ * T_base_rgb).inverse(), 1);
-  tof_view_ = make_view(calibration.depth, (T_bin_base_ * T_base_tof).inverse(), options.tof.supersampling);
+  rgb_view_ = make_view(calibration.rgb, (T_bin_base * T_base_rgb).inverse(), 1);
+  tof_view_ = make_view(calibration.depth, (T_bin_base * T_base_tof).inverse(), options.tof.supersampling);
 
   // The bin (walls 12 mm, floor 15 mm), standing on a concrete floor.
   const double l = bin.size.x();
@@ -382,7 +395,6 @@ SceneRenderer::SceneRenderer(const SimOptions& options, const BinGeometry& bin, 
   int id = -1;
   for (const auto& [box, colour] : parts) {
     RenderObject object;
-    object.id = id;
     object.box = box;
     object.box.id = id;
     object.look = make_plain_appearance(colour, static_cast<std::uint32_t>(100 - id), 0.15f);
@@ -402,7 +414,7 @@ std::shared_ptr<const Appearance> SceneRenderer::look_of(const Box& box) {
 
 std::vector<RenderObject> SceneRenderer::objects(const std::vector<Box>& boxes) {
   std::vector<RenderObject> all = scenery_;
-  for (const Box& box : boxes) all.push_back({box.id, box, look_of(box)});
+  for (const Box& box : boxes) all.push_back({box, look_of(box)});
   return all;
 }
 
@@ -624,7 +636,7 @@ cv::Mat SceneRenderer::render_barcode_view(const Box& box, int frame_index) {
   }
   if (labelled < 0) return {};
   // The box alone at the origin; the scanner 0.3 m in front of the labelled face, box z up in the image.
-  RenderObject object{box.id, box, look};
+  RenderObject object{box, look};
   object.box.T_bin_box = Transform::Identity();
   const int axis = labelled / 2;
   const Eigen::Vector3d normal = (labelled % 2 == 0 ? 1.0 : -1.0) * Eigen::Vector3d::Unit(axis);
@@ -637,13 +649,7 @@ cv::Mat SceneRenderer::render_barcode_view(const Box& box, int frame_index) {
   Transform T_bin_cam = Transform::Identity();
   T_bin_cam.linear() = r_bin_cam;
   T_bin_cam.translation() = eye;
-  CameraIntrinsics scanner;
-  scanner.width = 1280;
-  scanner.height = 960;
-  scanner.fx = scanner.fy = 640.0 / std::tan(deg_to_rad(20.0));
-  scanner.cx = 639.5;
-  scanner.cy = 479.5;
-  const View view = make_view(scanner, T_bin_cam.inverse(), 1);
+  const View view = make_view(pinhole(1280, 960, 40.0, 0.0, {}), T_bin_cam.inverse(), 1);
   const cv::Mat colour =
       shade_rgb({object}, view, mix(static_cast<std::uint64_t>(options_.scene.seed), 777 + frame_index));
   cv::Mat grey;

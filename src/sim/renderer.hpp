@@ -35,10 +35,12 @@ struct View {
 };
 View make_view(const CameraIntrinsics& camera, const Transform& T_cam_bin, int samples);
 
+/// A pinhole camera from its field of view (vfov 0: square pixels), centred, with `dist` (up to 5).
+CameraIntrinsics pinhole(int width, int height, double hfov_deg, double vfov_deg, const std::vector<double>& dist);
+
 /// One thing to draw: a box (carton, plate, scenery) with its look.
 struct RenderObject {
-  int id = 0;  ///< box id; negative for the bin and the floor
-  Box box;     ///< geometry (T_bin_box, size)
+  Box box;  ///< geometry (T_bin_box, size); its id is negative for the bin and the floor
   std::shared_ptr<const Appearance> look;
 };
 
@@ -66,7 +68,6 @@ class SceneRenderer {
 
   SimOptions options_;
   BinGeometry bin_;
-  Transform T_bin_base_;
   View rgb_view_;
   View tof_view_;
   std::vector<RenderObject> scenery_;

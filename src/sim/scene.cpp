@@ -65,8 +65,7 @@ class SceneBuilder {
     } else {
       throw std::invalid_argument("sim.scene.arrangement: unknown arrangement '" + arrangement + "'");
     }
-    physics::update_supports(boxes_);
-    return boxes_;
+    return boxes_;  // the World that asked for them works out their supports
   }
 
  private:
@@ -92,13 +91,6 @@ class SceneBuilder {
     return box;
   }
 
-  bool collides(const Box& box) const {
-    for (const Box& other : boxes_) {
-      if (physics::penetration(box, other) > physics::kContactTolerance) return true;
-    }
-    return false;
-  }
-
   int layer_of(int id) const {
     for (const Box& b : boxes_) {
       if (b.id != id) continue;
@@ -116,7 +108,8 @@ class SceneBuilder {
     if (floor_only && rest.bottom_z > 0.0) return false;
     box.T_bin_box = physics::upright_pose(yaw, xy, rest.bottom_z + box.size.z() / 2.0);
     box.rests_on = rest.supports;
-    if (physics::top_z(box) > kTopLimit || !physics::inside_bin(box, walls_) || collides(box)) return false;
+    if (physics::top_z(box) > kTopLimit || !physics::inside_bin(box, walls_) || physics::collides(box, boxes_))
+      return false;
     int layer = 0;
     for (int support : rest.supports) layer = std::max(layer, layer_of(support) + 1);
     if (layer > max_layer) return false;
@@ -287,8 +280,8 @@ class SceneBuilder {
     // The centre of mass must lie between the floor edge and the neighbour's edge.
     const double com_arm = lean.size.x() / 2.0 * std::cos(alpha) - lean.size.z() / 2.0 * std::sin(alpha);
     const bool between = com_arm > 0.0 && com_arm < d_edge * std::cos(alpha);
-    if (!between || needed > options_.friction || !physics::inside_bin(lean, walls_) || collides(lean) ||
-        physics::top_z(lean) > kTopLimit) {
+    if (!between || needed > options_.friction || !physics::inside_bin(lean, walls_) ||
+        physics::collides(lean, boxes_) || physics::top_z(lean) > kTopLimit) {
       boxes_ = before;
       next_id_ = first_id;
       return false;
@@ -339,7 +332,7 @@ class SceneBuilder {
     contact += shift;
     lean.leaning = true;
     const double needed = physics::lean_friction_needed(lean, contact, frame * Eigen::Vector3d(-1.0, 0.0, 0.0));
-    if (needed > options_.friction || contact.z() > walls_.height || collides(lean)) {
+    if (needed > options_.friction || contact.z() > walls_.height || physics::collides(lean, boxes_)) {
       next_id_ = first_id;
       return false;
     }

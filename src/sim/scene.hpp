@@ -27,7 +27,7 @@ class Random {
   std::uint64_t state_;
 };
 
-/// The boxes of options.arrangement; ids count from 1.
+/// The boxes of options.arrangement; ids count from 1. rests_on is as placed: the World recomputes it.
 std::vector<Box> generate_scene(const SceneOptions& options, const physics::BinWalls& walls);
 
 /// A random EAN-13 (with its check digit) or Code 128 payload.

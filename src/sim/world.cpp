@@ -60,18 +60,6 @@ physics::BinWalls walls_of(const BinGeometry& bin) { return {bin.size.x() / 2.0,
 
 bool is_item(const Box& box) { return box.kind == BoxKind::box || box.kind == BoxKind::plate; }
 
-CameraIntrinsics pinhole(int width, int height, double hfov_deg, double vfov_deg, const std::vector<double>& dist) {
-  CameraIntrinsics camera;
-  camera.width = width;
-  camera.height = height;
-  camera.fx = (width / 2.0) / std::tan(deg_to_rad(hfov_deg) / 2.0);
-  camera.fy = vfov_deg > 0.0 ? (height / 2.0) / std::tan(deg_to_rad(vfov_deg) / 2.0) : camera.fx;
-  camera.cx = (width - 1) / 2.0;
-  camera.cy = (height - 1) / 2.0;
-  for (std::size_t i = 0; i < 5 && i < dist.size(); ++i) camera.dist[i] = dist[i];
-  return camera;
-}
-
 // A camera above the bin looking straight down: x along bin x, y along -bin y, z down.
 Transform looking_down(const Eigen::Vector3d& position) {
   Transform pose = Transform::Identity();
@@ -194,16 +182,19 @@ const Box* World::find(int id) const {
 
 int World::item_count() const { return static_cast<int>(std::count_if(boxes_.begin(), boxes_.end(), is_item)); }
 
-FrameSet World::render(int frame_index, std::uint64_t stamp_ns) const {
+SceneRenderer& World::renderer() const {
   if (!renderer_) renderer_ = std::make_unique<SceneRenderer>(options_, bin_, true_calibration_);
-  FrameSet frames = renderer_->render(boxes_, frame_index, stamp_ns);
+  return *renderer_;
+}
+
+FrameSet World::render(int frame_index, std::uint64_t stamp_ns) const {
+  FrameSet frames = renderer().render(boxes_, frame_index, stamp_ns);
   frames.name = std::to_string(frame_index);
   return frames;
 }
 
 recording::FrameTruth World::truth() const {
-  if (!renderer_) renderer_ = std::make_unique<SceneRenderer>(options_, bin_, true_calibration_);
-  const std::map<int, double> visible = renderer_->visible_top_fractions(boxes_);
+  const std::map<int, double> visible = renderer().visible_top_fractions(boxes_);
   recording::FrameTruth truth;
   for (const Box& box : boxes_) {
     if (!is_item(box)) continue;
@@ -291,8 +282,7 @@ PickDecision World::judge_pick(const PickPose& pose) const {
     decision.outcome = PickOutcome::success;
     decision.reason = box_name + " picked";
     if (j.min_visible_fraction > 0.0) {
-      if (!renderer_) renderer_ = std::make_unique<SceneRenderer>(options_, bin_, true_calibration_);
-      const auto visible = renderer_->visible_top_fractions(boxes_);
+      const auto visible = renderer().visible_top_fractions(boxes_);
       const auto found = visible.find(target->id);
       if (found == visible.end() || found->second < j.min_visible_fraction) {
         decision.outcome = PickOutcome::hidden;
@@ -314,7 +304,7 @@ PickDecision World::pick(const PickPose& pose, SettleReport* settled) {
 
 SettleReport World::remove_box(int id) {
   boxes_.erase(std::remove_if(boxes_.begin(), boxes_.end(), [id](const Box& b) { return b.id == id; }), boxes_.end());
-  SettleReport report = physics::settle(boxes_, walls_of(bin_), options_.scene.friction);
+  SettleReport report = physics::settle(boxes_, walls_of(bin_));
   update_supports();
   return report;
 }
@@ -335,8 +325,7 @@ PickPose World::ideal_pick(int id) const {
 cv::Mat World::render_barcode_view(int id, int frame_index) const {
   const Box* box = find(id);
   if (box == nullptr || box->barcode.empty()) return {};
-  if (!renderer_) renderer_ = std::make_unique<SceneRenderer>(options_, bin_, true_calibration_);
-  return renderer_->render_barcode_view(*box, frame_index);
+  return renderer().render_barcode_view(*box, frame_index);
 }
 
 double World::max_interpenetration() const {

@@ -192,7 +192,7 @@ int main(int argc, char** argv) {
       if (frame == 0 && vm.count("preview")) cv::imwrite(vm["preview"].as<std::string>(), preview(record.frames));
       const std::string name = writer.write_frame(record);
       ++written;
-      progress.show(written, sequence && frames == 0 ? world.item_count() + written : (sequence ? frames : frames),
+      progress.show(written, sequence && frames == 0 ? world.item_count() + written : frames,
                     sequence ? std::to_string(world.item_count()) + " boxes left" : "");
       if (!sequence) continue;
       if (picked < 0) break;  // empty, or nothing free to pick

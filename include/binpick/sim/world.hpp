@@ -135,7 +135,8 @@ class World {
   std::vector<Box> boxes_;
   CellCalibration true_calibration_;
   CellCalibration reported_calibration_;
-  mutable std::unique_ptr<SceneRenderer> renderer_;  // built on first use: its ray tables take a moment
+  SceneRenderer& renderer() const;  ///< built on first use: its ray tables take a moment
+  mutable std::unique_ptr<SceneRenderer> renderer_;
 };
 
 }  // namespace binpick::sim
