@@ -171,7 +171,7 @@ std::vector<PlaneSet> IterativeRansac::apply(const Points& cluster, const Eigen:
 }
 
 std::vector<PlaneSet> PlaneMerger::apply(std::vector<PlaneSet> planes, const Eigen::Vector3d& up) const {
-  const double cos_max = std::cos(options_.max_angle_deg * 3.14159265358979323846 / 180.0);
+  const double cos_max = std::cos(deg_to_rad(options_.max_angle_deg));
   bool merged = true;
   while (merged) {
     merged = false;
@@ -233,10 +233,8 @@ bool PaperLocalizer::localize(const Points& segment_cloud, const Eigen::Vector3d
     return a.inliers.size() < b.inliers.size();
   });
   const Plane& plane = top->plane;
-  Eigen::Vector3d start = Eigen::Vector3d::Zero();
-  for (const auto& p : top->inliers) start += p.cast<double>();
-  start /= static_cast<double>(top->inliers.size());
-  const MeanShiftResult mode = mean_shift_mode(top->inliers, start, options_.mean_shift);
+  // Mean Shift starts from the inliers' mean, which is the plane's centroid (fit_plane of them).
+  const MeanShiftResult mode = mean_shift_mode(top->inliers, plane.centroid, options_.mean_shift);
   clock.lap("mean_shift");
 
   // Frame: z = the plane normal, x = the principal in-plane axis of the inliers.

@@ -402,6 +402,10 @@ void complete_grid(std::vector<Hypothesis>& chosen, const ValleyMaps& valleys, f
   // patches would grow chains of faces.)
   const auto gap = static_cast<float>(2.0 * options.outline_growth_px);
   const cv::Rect2f inside(0.0f, 0.0f, static_cast<float>(working_size.width), static_cast<float>(working_size.height));
+  const auto taken = [&](const cv::RotatedRect& cell) {
+    return std::any_of(chosen.begin(), chosen.end(),
+                       [&](const Hypothesis& other) { return rect_iou(cell, other.rect) >= kFreeCellIou; });
+  };
   std::vector<cv::RotatedRect> proposals;
   for (const Hypothesis& found : chosen) {
     const cv::RotatedRect& face = found.rect;
@@ -416,10 +420,7 @@ void complete_grid(std::vector<Hypothesis>& chosen, const ValleyMaps& valleys, f
       if (!std::all_of(corners.begin(), corners.end(), [&](const cv::Point2f& p) { return inside.contains(p); })) {
         continue;
       }
-      const bool taken = std::any_of(chosen.begin(), chosen.end(), [&](const Hypothesis& other) {
-        return rect_iou(cell, other.rect) >= kFreeCellIou;
-      });
-      if (!taken) proposals.push_back(cell);
+      if (!taken(cell)) proposals.push_back(cell);
     }
   }
   for (std::size_t i = 0; i < proposals.size(); ++i) {
@@ -427,9 +428,7 @@ void complete_grid(std::vector<Hypothesis>& chosen, const ValleyMaps& valleys, f
     int proposers = 0;
     for (const cv::RotatedRect& other : proposals) proposers += rect_iou(cell, other) >= kSameCellIou ? 1 : 0;
     if (proposers < 2) continue;
-    const bool taken = std::any_of(chosen.begin(), chosen.end(),
-                                   [&](const Hypothesis& other) { return rect_iou(cell, other.rect) >= kFreeCellIou; });
-    if (taken) continue;  // an earlier proposal of the same cell was accepted
+    if (taken(cell)) continue;  // an earlier proposal of the same cell was accepted
     const double support = weakest_side_support(valleys.nearby_max, threshold, cell);
     if (support >= options.completion_support) chosen.push_back({cell, support, 0, support * options.min_score});
   }

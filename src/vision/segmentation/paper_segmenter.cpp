@@ -109,22 +109,18 @@ SegmentationResult PaperSegmenter::segment(const cv::Mat& bgr, const cv::Rect& r
   std::vector<int> kept_as(contours.size(), -2);  // -2: not visited, -1: no kept ancestor, else index into `kept`
   std::vector<int> kept;
   std::vector<int> kept_parent;
-  const auto is_hole = [&](int i) {
-    bool hole = false;
-    for (int p = hierarchy[static_cast<std::size_t>(i)][3]; p >= 0; p = hierarchy[static_cast<std::size_t>(p)][3]) {
-      hole = !hole;
-    }
-    return hole;
-  };
+  // A contour at odd depth of the tree is a hole; set once its parent is resolved.
+  std::vector<char> is_hole(contours.size(), 0);
   std::function<int(int)> resolve;  // the kept index that stands for contour i, or -1
   resolve = [&](int i) -> int {
     if (kept_as[static_cast<std::size_t>(i)] != -2) return kept_as[static_cast<std::size_t>(i)];
     const int tree_parent = hierarchy[static_cast<std::size_t>(i)][3];
     const int ancestor = tree_parent >= 0 ? resolve(tree_parent) : -1;
+    is_hole[static_cast<std::size_t>(i)] = tree_parent >= 0 && !is_hole[static_cast<std::size_t>(tree_parent)];
     const double area = areas[static_cast<std::size_t>(i)];
     int result_index =
         ancestor;  // not a box (too small, the bin, a box's hole): its descendants hang under the ancestor
-    if (area >= min_area && area <= max_area && !(ancestor >= 0 && is_hole(i))) {
+    if (area >= min_area && area <= max_area && !(ancestor >= 0 && is_hole[static_cast<std::size_t>(i)])) {
       result_index = static_cast<int>(kept.size());
       kept.push_back(i);
       kept_parent.push_back(ancestor);
