@@ -1,9 +1,9 @@
 #include "binpick/vision/paper_localizer.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <numeric>
 
+#include "lap_timer.hpp"
 #include <Eigen/Eigenvalues>
 #include <pcl/features/don.h>
 #include <pcl/features/normal_3d.h>
@@ -39,28 +39,6 @@ Points from_pcl(const pcl::PointCloud<PointT>& cloud) {
   }
   return points;
 }
-
-class StageClock {
- public:
-  StageClock(std::vector<std::pair<std::string, double>>& timing) : timing_(timing) {}
-  /// Adds the time since the last lap to `stage` (accumulating over segments).
-  void lap(const std::string& stage) {
-    const auto now = std::chrono::steady_clock::now();
-    const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
-    last_ = now;
-    for (auto& [name, total] : timing_) {
-      if (name == stage) {
-        total += ms;
-        return;
-      }
-    }
-    timing_.emplace_back(stage, ms);
-  }
-
- private:
-  std::vector<std::pair<std::string, double>>& timing_;
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
 
 }  // namespace
 
@@ -196,18 +174,18 @@ bool PaperLocalizer::localize(const Points& segment_cloud, const Eigen::Vector3d
                               std::vector<std::pair<std::string, double>>& timing_ms,
                               std::map<std::string, int>& counts) const {
   if (static_cast<int>(segment_cloud.size()) < options_.min_segment_points) return false;
-  StageClock clock(timing_ms);
+  detail::LapTimer clock(timing_ms);
   const Points voxels = VoxelGridFilter(options_.voxel_grid).apply(segment_cloud);
-  clock.lap("voxel_grid");
+  clock.accumulate("voxel_grid");
   const Points inliers = StatisticalOutlierFilter(options_.outlier_removal).apply(voxels);
-  clock.lap("outlier_removal");
+  clock.accumulate("outlier_removal");
   const Points smooth = MlsResampler(options_.mls).apply(inliers);
-  clock.lap("mls");
+  clock.accumulate("mls");
   const Points flat = DonFilter(options_.don).apply(smooth, viewpoint);
-  clock.lap("don");
+  clock.accumulate("don");
   counts["cloud_points"] += static_cast<int>(flat.size());
   const HdbscanResult clusters = hdbscan(flat, options_.hdbscan);
-  clock.lap("hdbscan");
+  clock.accumulate("hdbscan");
   counts["clusters"] += clusters.cluster_count;
 
   // Up is towards the sensor: faces seen by the camera point at it.
@@ -223,10 +201,10 @@ bool PaperLocalizer::localize(const Points& segment_cloud, const Eigen::Vector3d
     std::vector<PlaneSet> found = ransac.apply(cluster, up);
     for (auto& p : found) planes.push_back(std::move(p));
   }
-  clock.lap("ransac");
+  clock.accumulate("ransac");
   counts["planes"] += static_cast<int>(planes.size());
   planes = PlaneMerger(options_.plane_merge).apply(std::move(planes), up);
-  clock.lap("plane_merge");
+  clock.accumulate("plane_merge");
   if (planes.empty()) return false;
   // One box per segment: its top face is the largest plane.
   const auto top = std::max_element(planes.begin(), planes.end(), [](const PlaneSet& a, const PlaneSet& b) {
@@ -235,7 +213,7 @@ bool PaperLocalizer::localize(const Points& segment_cloud, const Eigen::Vector3d
   const Plane& plane = top->plane;
   // Mean Shift starts from the inliers' mean, which is the plane's centroid (fit_plane of them).
   const MeanShiftResult mode = mean_shift_mode(top->inliers, plane.centroid, options_.mean_shift);
-  clock.lap("mean_shift");
+  clock.accumulate("mean_shift");
 
   // Frame: z = the plane normal, x = the principal in-plane axis of the inliers.
   const Eigen::Vector3d& n = plane.normal;
@@ -270,7 +248,7 @@ bool PaperLocalizer::localize(const Points& segment_cloud, const Eigen::Vector3d
   const double share =
       static_cast<double>(top->inliers.size()) / static_cast<double>(std::max<std::size_t>(1, flat.size()));
   face.confidence = std::clamp(0.5 * fit_quality + 0.5 * share, 0.0, 1.0);
-  clock.lap("face_frame");
+  clock.accumulate("face_frame");
   return true;
 }
 

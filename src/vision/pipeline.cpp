@@ -1,7 +1,8 @@
 #include "binpick/vision/pipeline.hpp"
 
-#include <chrono>
 #include <cmath>
+
+#include "lap_timer.hpp"
 
 #include "binpick/vision/edge_fit.hpp"
 #include "binpick/vision/organized.hpp"
@@ -10,30 +11,6 @@
 #include "binpick/vision/segmentation_options.hpp"
 
 namespace binpick::vision {
-
-namespace {
-
-class Stopwatch {
- public:
-  explicit Stopwatch(DetectionResult& result) : result_(result) {}
-  void lap(const char* stage) {
-    const auto now = std::chrono::steady_clock::now();
-    result_.timing_ms.emplace_back(stage, std::chrono::duration<double, std::milli>(now - last_).count());
-    last_ = now;
-  }
-  void finish() {
-    const auto now = std::chrono::steady_clock::now();
-    result_.timing_ms.emplace_back("total", std::chrono::duration<double, std::milli>(now - start_).count());
-  }
-  void restart_lap() { last_ = std::chrono::steady_clock::now(); }
-
- private:
-  DetectionResult& result_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point last_ = start_;
-};
-
-}  // namespace
 
 cv::Rect bin_roi_in_rgb(const CellCalibration& calibration) {
   const cv::Rect whole(0, 0, calibration.rgb.width, calibration.rgb.height);
@@ -79,7 +56,7 @@ class Pipeline::Impl {
         ranker(opts.ranking, calib.bin) {}
 
   void localize_fast(const cv::Mat& depth_m, const cv::Mat& amplitude, const cv::Mat& bgr,
-                     const SegmentationResult& segmentation, Stopwatch& clock, DetectionResult& result,
+                     const SegmentationResult& segmentation, detail::LapTimer& clock, DetectionResult& result,
                      PipelineTrace& trace) const {
     cv::Mat depth = smoother.smooth(depth_m);
     result.counts["holes_filled"] = hole_filler.fill(depth);
@@ -151,7 +128,7 @@ class Pipeline::Impl {
   }
 
   void localize_paper(const cv::Mat& depth_m, const cv::Mat& bgr, const SegmentationResult& segmentation,
-                      Stopwatch& clock, DetectionResult& result, PipelineTrace& trace) const {
+                      detail::LapTimer& clock, DetectionResult& result, PipelineTrace& trace) const {
     trace.cloud = fusion.fuse(depth_m, bgr, segmentation.labels);
     result.counts["fused_points"] = trace.cloud.valid_count;
     clock.lap("fusion");
@@ -209,14 +186,14 @@ DetectionResult Pipeline::detect(const FrameSet& frames, PipelineTrace* trace_ou
   PipelineTrace local_trace;
   PipelineTrace& trace = trace_out ? *trace_out : local_trace;
   trace = PipelineTrace{};
-  Stopwatch clock(result);
+  detail::LapTimer clock(result.timing_ms);
   const CellCalibration& calibration = impl_->calibration;
   const cv::Mat& depth = frames.depth.depth;
   if (depth.empty() || depth.type() != CV_16UC1 || depth.cols != calibration.depth.width ||
       depth.rows != calibration.depth.height) {
     result.termination = "depth frame missing or not " + std::to_string(calibration.depth.width) + "x" +
                          std::to_string(calibration.depth.height) + " 16-bit";
-    clock.finish();
+    clock.total("total");
     return result;
   }
   const cv::Mat& bgr = frames.rgb.bgr;
@@ -231,7 +208,7 @@ DetectionResult Pipeline::detect(const FrameSet& frames, PipelineTrace* trace_ou
   const cv::Mat depth_m = depth_to_metres(depth, unit, options_.depth_range);
   if (cv::countNonZero(depth_m) == 0) {
     result.termination = "empty depth frame";
-    clock.finish();
+    clock.total("total");
     return result;
   }
   const cv::Mat no_rgb;
@@ -253,7 +230,7 @@ DetectionResult Pipeline::detect(const FrameSet& frames, PipelineTrace* trace_ou
   result.counts["faces"] = static_cast<int>(trace.faces.size());
   result.boxes_seen = static_cast<int>(trace.faces.size()) - background;
   result.termination = "ok";
-  clock.finish();
+  clock.total("total");
   return result;
 }
 

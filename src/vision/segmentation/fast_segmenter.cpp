@@ -479,7 +479,7 @@ SegmentationResult FastSegmenter::segment(const cv::Mat& bgr, const cv::Rect& ro
   SegmentationResult result;
   if (bgr.empty() || bgr.depth() != CV_8U) return result;
   const cv::Rect area = detail::clip_roi(roi, bgr.size());
-  detail::StepTimer timer(result.timing_ms);
+  detail::LapTimer timer(result.timing_ms);
   const double scale = std::min(1.0, options_.working_width / static_cast<double>(bgr.cols));
   const cv::Size working_size(cvRound(area.width * scale), cvRound(area.height * scale));
   if (working_size.width < 16 || working_size.height < 16) {

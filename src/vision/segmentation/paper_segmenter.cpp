@@ -66,7 +66,7 @@ SegmentationResult PaperSegmenter::segment(const cv::Mat& bgr, const cv::Rect& r
     detail::paint_labels(result, bgr.size());
     return result;
   }
-  detail::StepTimer timer(result.timing_ms);
+  detail::LapTimer timer(result.timing_ms);
 
   cv::Mat gray = to_gray(bgr(bounds));
   cv::Mat smooth;
