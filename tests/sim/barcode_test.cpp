@@ -3,8 +3,8 @@
 #include "sim_test_support.hpp"
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
-#include <zbar.h>
 
+#include "binpick/cell/barcode.hpp"
 #include "binpick/sim/world.hpp"
 
 namespace binpick::sim {
@@ -13,32 +13,15 @@ namespace {
 using testing::noiseless;
 using testing::upright_box;
 
-std::vector<std::string> scan(const cv::Mat& grey) {
-  using namespace zbar;  // the C API lives in this namespace when included from C++
-  zbar_image_scanner_t* scanner = zbar_image_scanner_create();
-  zbar_image_scanner_set_config(scanner, ZBAR_NONE, ZBAR_CFG_ENABLE, 1);
-  zbar_image_t* z = zbar_image_create();
-  zbar_image_set_format(z, zbar_fourcc('Y', '8', '0', '0'));
-  zbar_image_set_size(z, static_cast<unsigned>(grey.cols), static_cast<unsigned>(grey.rows));
-  zbar_image_set_data(z, grey.data, grey.total(), nullptr);
-  zbar_scan_image(scanner, z);
-  std::vector<std::string> found;
-  for (const zbar_symbol_t* s = zbar_image_first_symbol(z); s; s = zbar_symbol_next(s)) {
-    found.emplace_back(zbar_symbol_get_data(s));
-  }
-  zbar_image_destroy(z);
-  zbar_image_scanner_destroy(scanner);
-  return found;
-}
-
 // ZBar scans rows and columns only, so a code turned more than ~15 degrees is
-// missed; like a decoder in the cell, try the image turned in 30 degree steps.
+// missed: the cell's decoder on the image turned in 30 degree steps, every code
+// of every angle kept (decode_barcodes_any_angle stops at the first angle that reads one).
 std::vector<std::string> decode(const cv::Mat& image) {
   cv::Mat grey;
   if (image.channels() == 3) {
     cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
   } else {
-    grey = image.clone();
+    grey = image;
   }
   std::vector<std::string> found;
   for (double angle = 0.0; angle < 180.0; angle += 30.0) {
@@ -49,8 +32,8 @@ std::vector<std::string> decode(const cv::Mat& image) {
       const cv::Mat rotation = cv::getRotationMatrix2D(cv::Point2f(grey.cols / 2.0f, grey.rows / 2.0f), angle, 1.0);
       cv::warpAffine(grey, turned, rotation, grey.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
     }
-    for (const std::string& code : scan(turned)) {
-      if (std::find(found.begin(), found.end(), code) == found.end()) found.push_back(code);
+    for (const cell::DecodedCode& code : cell::decode_barcodes(turned)) {
+      if (std::find(found.begin(), found.end(), code.data) == found.end()) found.push_back(code.data);
     }
   }
   return found;

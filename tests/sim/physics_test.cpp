@@ -24,10 +24,7 @@ class EveryArrangement : public ::testing::TestWithParam<Arrangement> {};
 
 TEST_P(EveryArrangement, BoxesNeitherInterpenetrateNorFloat) {
   for (int seed = 0; seed < 12; ++seed) {
-    SimOptions options;
-    options.scene.arrangement = GetParam().name;
-    options.scene.boxes = GetParam().boxes;
-    options.scene.seed = seed;
+    const SimOptions options = testing::scene(GetParam().name, GetParam().boxes, seed);
     const World world(options);
     ASSERT_GT(world.item_count(), 0) << "seed " << seed;
     EXPECT_LE(world.max_interpenetration(), 1e-4) << GetParam().name << " seed " << seed;
@@ -44,10 +41,7 @@ INSTANTIATE_TEST_SUITE_P(Physics, EveryArrangement,
 TEST(Physics, ClutteredScenesBuildLayers) {
   int deepest = 0;
   for (int seed = 0; seed < 8; ++seed) {
-    SimOptions options;
-    options.scene.arrangement = "cluttered";
-    options.scene.boxes = 25;
-    options.scene.seed = seed;
+    const SimOptions options = testing::scene("cluttered", 25, seed);
     const World world(options);
     EXPECT_GE(world.item_count(), 12) << "seed " << seed;
     const recording::FrameTruth truth = world.truth();
@@ -65,10 +59,7 @@ TEST(Physics, ClutteredScenesBuildLayers) {
 }
 
 TEST(Physics, AdjacentBoxesAreTheSameSizeWithSmallGaps) {
-  SimOptions options;
-  options.scene.arrangement = "adjacent";
-  options.scene.boxes = 4;
-  options.scene.seed = 5;
+  const SimOptions options = testing::scene("adjacent", 4, 5);
   const World world(options);
   ASSERT_EQ(world.item_count(), 4);
   for (const Box& box : world.boxes()) EXPECT_EQ(box.size, world.boxes().front().size);
@@ -83,10 +74,7 @@ TEST(Physics, AdjacentBoxesAreTheSameSizeWithSmallGaps) {
 TEST(Physics, TiltedBoxesLeanBetween10And45Degrees) {
   int leaning = 0;
   for (int seed = 0; seed < 10; ++seed) {
-    SimOptions options;
-    options.scene.arrangement = "tilted";
-    options.scene.boxes = 4;
-    options.scene.seed = seed;
+    const SimOptions options = testing::scene("tilted", 4, seed);
     const World world(options);
     const recording::FrameTruth truth = world.truth();
     for (const Box& box : world.boxes()) {
@@ -162,10 +150,7 @@ TEST(Settling, ABoxThatLosesTheSupportUnderItsCentreTopples) {
 
 TEST(Settling, ARampWhoseNeighbourIsPickedFallsFlat) {
   for (int seed = 0; seed < 20; ++seed) {
-    SimOptions options;
-    options.scene.arrangement = "tilted";
-    options.scene.boxes = 2;
-    options.scene.seed = seed;
+    const SimOptions options = testing::scene("tilted", 2, seed);
     World world(options);
     const auto ramp = std::find_if(world.boxes().begin(), world.boxes().end(),
                                    [](const Box& b) { return b.leaning && !b.rests_on.empty(); });
@@ -185,10 +170,7 @@ TEST(Settling, ARampWhoseNeighbourIsPickedFallsFlat) {
 }
 
 TEST(Settling, EmptyingACluttedBinByPerfectPicksStaysHonest) {
-  SimOptions options;
-  options.scene.arrangement = "cluttered";
-  options.scene.boxes = 20;
-  options.scene.seed = 4;
+  const SimOptions options = testing::scene("cluttered", 20, 4);
   World world(options);
   int picks = 0;
   while (world.item_count() > 0 && picks < 40) {

@@ -1,5 +1,7 @@
 #pragma once
-// Helpers shared by the simulator's tests: quiet sensors and constructed boxes.
+// Helpers shared by the simulator's tests: quiet sensors, scenes and constructed boxes.
+
+#include <string>
 
 #include "binpick/sim/world.hpp"
 
@@ -19,6 +21,15 @@ inline SimOptions noiseless() {
   o.rgb.read_noise = 0.0;
   o.rgb.shot_noise = 0.0;
   return o;
+}
+
+/// Default options with the scene's arrangement, box count and seed.
+inline SimOptions scene(const std::string& arrangement, int boxes, int seed) {
+  SimOptions options;
+  options.scene.arrangement = arrangement;
+  options.scene.boxes = boxes;
+  options.scene.seed = seed;
+  return options;
 }
 
 /// An upright box in the bin frame, resting with its underside at `bottom`.

@@ -1,6 +1,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "sim_test_support.hpp"
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -37,10 +38,7 @@ TEST(BinpickSim, RendersASavedBinAsTheDaemonLeftIt) {
   const fs::path dir = fs::temp_directory_path() / ("binpick_sim_world_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  binpick::sim::SimOptions options;
-  options.scene.arrangement = "cluttered";
-  options.scene.boxes = 5;
-  options.scene.seed = 4;
+  const binpick::sim::SimOptions options = binpick::sim::testing::scene("cluttered", 5, 4);
   const binpick::sim::World original(options);
   // Keep two of its boxes, as if the others had been picked.
   std::vector<binpick::sim::Box> kept;

@@ -13,15 +13,8 @@ namespace binpick::sim {
 namespace {
 
 using testing::noiseless;
+using testing::scene;
 using testing::upright_box;
-
-SimOptions scene(const char* arrangement, int boxes, int seed) {
-  SimOptions options;
-  options.scene.arrangement = arrangement;
-  options.scene.boxes = boxes;
-  options.scene.seed = seed;
-  return options;
-}
 
 TEST(Determinism, TheSameSeedGivesTheSameSceneAndFrames) {
   const World a(scene("cluttered", 15, 21));
