@@ -22,7 +22,7 @@ using testing::SceneBox;
 /// The scene's first box's top face, as a depth outline would give it: shifted, grown and turned.
 Face rough_face(const SceneBox& box, const Eigen::Vector2d& shift, double grow_m, double turn_deg) {
   Face face;
-  const double turn = turn_deg * 3.14159265358979323846 / 180.0;
+  const double turn = deg_to_rad(turn_deg);
   const Eigen::Matrix3d R = box.T_base_box.linear() * Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).matrix();
   face.T_base_face.linear() = R;
   face.T_base_face.translation() = box.T_base_box.translation() +
@@ -34,13 +34,19 @@ Face rough_face(const SceneBox& box, const Eigen::Vector2d& shift, double grow_m
   return face;
 }
 
+/// The scene's depth frame as an organized cloud in the base frame (no colour, no segments).
+OrganizedCloud cloud_of(const Scene& scene) {
+  const cv::Mat depth = depth_to_metres(scene.frames.depth.depth, scene.calibration.depth_unit_m, {});
+  return Fusion(scene.calibration).fuse(depth, cv::Mat(), cv::Mat());
+}
+
 Eigen::Vector3d true_centre(const SceneBox& box) {
   return box.T_base_box.translation() + box.T_base_box.linear().col(2) * (box.size.z() / 2.0);
 }
 
 double axis_error_deg(const Face& face, const SceneBox& box) {
   const double c = std::abs(face.T_base_face.linear().col(0).dot(box.T_base_box.linear().col(0)));
-  return std::acos(std::min(1.0, c)) * 180.0 / 3.14159265358979323846;
+  return rad_to_deg(std::acos(std::min(1.0, c)));
 }
 
 TEST(EdgeFit, MovesAnOffsetDepthRectangleOntoTheBoxEdges) {
@@ -48,9 +54,7 @@ TEST(EdgeFit, MovesAnOffsetDepthRectangleOntoTheBoxEdges) {
   options.depth_noise_m = 0.004;
   const Scene scene = render_scene("one box", {flat_box(1, 0.03, -0.02, 20.0, {0.18, 0.12, 0.1})}, options);
   const SceneBox& box = scene.boxes.front();
-  const Fusion fusion(scene.calibration);
-  const cv::Mat depth = depth_to_metres(scene.frames.depth.depth, scene.calibration.depth_unit_m, {});
-  const OrganizedCloud cloud = fusion.fuse(depth, cv::Mat(), cv::Mat());
+  const OrganizedCloud cloud = cloud_of(scene);
   const EdgeFitter fitter({}, scene.calibration);
 
   Face face = rough_face(box, {0.006, -0.005}, 0.010, 2.0);
@@ -68,9 +72,7 @@ TEST(EdgeFit, MovesAnOffsetDepthRectangleOntoTheBoxEdges) {
 
 TEST(EdgeFit, WithoutAnImageTheFaceIsLeftAsItIs) {
   const Scene scene = render_scene("one box", {flat_box(1, 0.0, 0.0, 0.0, {0.18, 0.12, 0.1})});
-  const Fusion fusion(scene.calibration);
-  const cv::Mat depth = depth_to_metres(scene.frames.depth.depth, scene.calibration.depth_unit_m, {});
-  const OrganizedCloud cloud = fusion.fuse(depth, cv::Mat(), cv::Mat());
+  const OrganizedCloud cloud = cloud_of(scene);
   Face face = rough_face(scene.boxes.front(), {0.006, 0.0}, 0.0, 0.0);
   const Transform before = face.T_base_face;
   const EdgeFitReport report = EdgeFitter({}, scene.calibration).fit(face, cloud, cv::Mat(), cv::Mat());
@@ -85,13 +87,11 @@ TEST(EdgeFit, AFlatFaceTakesTheFloorNormalAndATiltedOneKeepsItsOwn) {
   SceneBox tilted = flat_box(2, -0.12, 0.05, 0.0, {0.16, 0.12, 0.05});
   // Tilted by 10 degrees about its x axis and lifted so that it stays above the floor.
   tilted.T_base_box.linear() =
-      tilted.T_base_box.linear() * Eigen::AngleAxisd(10.0 * 3.14159265358979323846 / 180.0, Eigen::Vector3d::UnitX());
+      tilted.T_base_box.linear() * Eigen::AngleAxisd(deg_to_rad(10.0), Eigen::Vector3d::UnitX());
   tilted.T_base_box.translation().z() += 0.02;
   const Scene scene =
       render_scene("flat and tilted", {flat_box(1, 0.12, -0.05, 10.0, {0.16, 0.12, 0.08}), tilted}, options);
-  const Fusion fusion(scene.calibration);
-  const cv::Mat depth = depth_to_metres(scene.frames.depth.depth, scene.calibration.depth_unit_m, {});
-  const OrganizedCloud cloud = fusion.fuse(depth, cv::Mat(), cv::Mat());
+  const OrganizedCloud cloud = cloud_of(scene);
   const EdgeFitter fitter({}, scene.calibration);
   const Eigen::Vector3d floor_up = scene.calibration.bin->T_base_bin.linear().col(2);
 
@@ -101,7 +101,7 @@ TEST(EdgeFit, AFlatFaceTakesTheFloorNormalAndATiltedOneKeepsItsOwn) {
 
   Face leaning = rough_face(scene.boxes[1], {0.003, 0.003}, 0.006, 0.0);
   EXPECT_FALSE(fitter.fit(leaning, cloud, cv::Mat(), scene.frames.rgb.bgr).floor_parallel);
-  const double tilt = std::acos(leaning.T_base_face.linear().col(2).dot(floor_up)) * 180.0 / 3.14159265358979323846;
+  const double tilt = rad_to_deg(std::acos(leaning.T_base_face.linear().col(2).dot(floor_up)));
   EXPECT_NEAR(tilt, 10.0, 1.5);
 
   EdgeFitOptions never;
@@ -118,9 +118,7 @@ TEST(EdgeFit, HigherSurfacesAroundAFaceAreMeasured) {
       "low against tall",
       {flat_box(1, 0.0, 0.0, 0.0, {0.16, 0.10, 0.04}), flat_box(2, 0.0, 0.101, 0.0, {0.16, 0.10, 0.15}),
        flat_box(3, 0.2, -0.08, 0.0, {0.16, 0.10, 0.04}), flat_box(4, -0.2, -0.149, 0.0, {0.16, 0.10, 0.04})});
-  const Fusion fusion(scene.calibration);
-  const cv::Mat depth = depth_to_metres(scene.frames.depth.depth, scene.calibration.depth_unit_m, {});
-  const OrganizedCloud cloud = fusion.fuse(depth, cv::Mat(), cv::Mat());
+  const OrganizedCloud cloud = cloud_of(scene);
   const EdgeFitter fitter({}, scene.calibration);
   const Face against_tall = rough_face(scene.boxes[0], {0.0, 0.0}, 0.0, 0.0);
   const Face alone = rough_face(scene.boxes[2], {0.0, 0.0}, 0.0, 0.0);

@@ -28,11 +28,11 @@ PerceptionOptions low_noise_options() {
   return options;
 }
 
-DetectionResult run(const Scene& scene, const std::string& profile, PipelineTrace* trace = nullptr) {
+DetectionResult run(const Scene& scene, const std::string& profile) {
   PerceptionOptions options = low_noise_options();
   options.profile = profile;
   Pipeline pipeline(options, scene.calibration, std::make_unique<FixedSegmenter>(scene.true_segments));
-  return pipeline.detect(scene.frames, trace);
+  return pipeline.detect(scene.frames);
 }
 
 void print(const std::string& label, const FrameEvaluation& e, const DetectionResult& r) {

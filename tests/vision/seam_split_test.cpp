@@ -15,11 +15,9 @@ using testing::flat_box;
 using testing::render_scene;
 using testing::Scene;
 
-constexpr double kPi = 3.14159265358979323846;
-
 /// Two 150 x 120 x 100 mm boxes touching along their short sides (1 mm gap), the pair turned by `yaw_deg`.
 Scene touching_pair(double yaw_deg) {
-  const double yaw = yaw_deg * kPi / 180.0;
+  const double yaw = deg_to_rad(yaw_deg);
   const Eigen::Vector2d along(std::cos(yaw), std::sin(yaw));
   const double half_pitch = (0.150 + 0.001) / 2.0;
   return render_scene("touching pair",
@@ -31,7 +29,7 @@ Scene touching_pair(double yaw_deg) {
 Face merged_face(const Scene& scene, double turn_deg) {
   const Transform& T = scene.boxes.front().T_base_box;
   Face face;
-  face.T_base_face.linear() = T.linear() * Eigen::AngleAxisd(turn_deg * kPi / 180.0, Eigen::Vector3d::UnitZ()).matrix();
+  face.T_base_face.linear() = T.linear() * Eigen::AngleAxisd(deg_to_rad(turn_deg), Eigen::Vector3d::UnitZ()).matrix();
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (const auto& box : scene.boxes) centre += box.T_base_box.translation() / static_cast<double>(scene.boxes.size());
   face.T_base_face.translation() = centre + T.linear().col(2) * (scene.boxes.front().size.z() / 2.0);

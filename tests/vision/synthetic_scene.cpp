@@ -114,8 +114,9 @@ class RgbProjector {
   Transform T_rgb_base_;
 };
 
-std::vector<SceneBox> bin_walls(const Transform& T_base_bin) {
-  const double L = 0.600, W = 0.400, H = 0.250, t = kWallThickness;
+std::vector<SceneBox> bin_walls(const BinGeometry& bin) {
+  const Transform& T_base_bin = bin.T_base_bin;
+  const double L = bin.size.x(), W = bin.size.y(), H = bin.size.z(), t = kWallThickness;
   std::vector<SceneBox> walls;
   const Eigen::Vector3d centres[4] = {
       {(L + t) / 2, 0, H / 2}, {-(L + t) / 2, 0, H / 2}, {0, (W + t) / 2, H / 2}, {0, -(W + t) / 2, H / 2}};
@@ -134,7 +135,7 @@ std::vector<SceneBox> bin_walls(const Transform& T_base_bin) {
 
 }  // namespace
 
-CellCalibration test_calibration(bool rgb_distortion) {
+CellCalibration test_calibration() {
   CellCalibration c;
   c.depth.width = 224;
   c.depth.height = 172;
@@ -147,7 +148,6 @@ CellCalibration test_calibration(bool rgb_distortion) {
   c.rgb.fy = 2398.0;
   c.rgb.cx = 1021.7;
   c.rgb.cy = 770.2;
-  if (rgb_distortion) c.rgb.dist = {-0.08, 0.05, 0.0005, -0.0003, 0.0};
   c.depth_unit_m = 0.001;
   const Transform T_base_bin = bin_pose();
   c.T_base_depth = Transform::Identity();
@@ -169,8 +169,7 @@ SceneBox flat_box(int id, double x, double y, double yaw_deg, Eigen::Vector3d si
   box.id = id;
   box.size = size;
   Transform T_bin_box = Transform::Identity();
-  T_bin_box.linear() =
-      Eigen::AngleAxisd(yaw_deg * 3.14159265358979323846 / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T_bin_box.linear() = Eigen::AngleAxisd(deg_to_rad(yaw_deg), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   T_bin_box.translation() = Eigen::Vector3d(x, y, floor_z + size.z() / 2.0);
   box.T_base_box = bin_pose() * T_bin_box;
   return box;
@@ -187,7 +186,7 @@ Scene render_scene(std::string name, std::vector<SceneBox> boxes, const SceneOpt
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
 
   std::vector<SceneBox> solids = boxes;
-  for (const SceneBox& wall : bin_walls(cal.bin->T_base_bin)) solids.push_back(wall);
+  for (const SceneBox& wall : bin_walls(*cal.bin)) solids.push_back(wall);
   std::vector<Transform> inverse;
   for (const SceneBox& b : solids) inverse.push_back(b.T_base_box.inverse());
 
@@ -351,7 +350,7 @@ Scene make_scene(const std::string& name, std::uint32_t seed) {
     boxes.back().color = palette[2];
   } else if (name == "tilted") {
     SceneBox tilted = flat_box(1, -0.1, 0.0, 25.0, {0.25, 0.18, 0.10});
-    const double tilt = 12.0 * 3.14159265358979323846 / 180.0;
+    const double tilt = deg_to_rad(12.0);
     tilted.T_base_box.linear() = tilted.T_base_box.linear() * Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX());
     tilted.T_base_box.translation().z() += 0.09 * std::sin(tilt);
     boxes.push_back(tilted);

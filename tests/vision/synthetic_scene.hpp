@@ -32,7 +32,7 @@ struct SceneOptions {
 
 /// The test cell: ToF 224x172 and RGB 2048x1536 1.2 m above the bin floor,
 /// bin 600x400x250 with its floor at base z = 0.
-CellCalibration test_calibration(bool rgb_distortion = false);
+CellCalibration test_calibration();
 
 struct Scene {
   std::string name;
