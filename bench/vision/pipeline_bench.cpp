@@ -34,20 +34,18 @@ std::map<std::string, std::vector<std::string>> g_stage_order;
 void run_profile(benchmark::State& state, const std::string& profile) {
   PerceptionOptions options;
   options.profile = profile;
-  std::vector<std::unique_ptr<Pipeline>> pipelines;
-  for (const auto& scene : scenes()) {
-    // Each profile as configured: paper with its auto-Canny segmenter, fast without one.
-    pipelines.push_back(std::make_unique<Pipeline>(options, scene.calibration));
-  }
+  // Each profile as configured: paper with its auto-Canny segmenter, fast without one. The
+  // scenes share the test cell's calibration, so one pipeline serves them all.
+  const Pipeline pipeline(options, scenes().front().calibration);
   std::size_t k = 0;
   for (auto _ : state) {
     const std::size_t s = k++ % scenes().size();
-    const DetectionResult result = pipelines[s]->detect(scenes()[s].frames);
+    const DetectionResult result = pipeline.detect(scenes()[s].frames);
     benchmark::DoNotOptimize(result.candidates.data());
     auto& order = g_stage_order[profile];
     for (const auto& [stage, ms] : result.timing_ms) {
       auto& samples = g_stage_ms[profile][stage];
-      if (samples.empty() && std::find(order.begin(), order.end(), stage) == order.end()) order.push_back(stage);
+      if (samples.empty()) order.push_back(stage);  // the first time this stage is seen
       samples.push_back(ms);
     }
   }
