@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 namespace binpick::vision {
@@ -61,30 +62,59 @@ struct WeightedPlane {
   double variance = 0.0;  ///< of a unit-weight residual
 };
 
-WeightedPlane weighted_plane(const std::vector<WeightedPoint>& points, const Eigen::Vector3d& up) {
+/// Weighted plane through depth points whose noise lies along their sensor rays.
+///
+/// A principal-component (total least squares) fit assumes isotropic noise; on a
+/// small face the ToF's range noise (about 1 cm at 1.2 m) is as large as the
+/// face's own extent after the inset, and the smallest principal axis then
+/// swings tens of degrees. Instead the fit uses that a plane n.q = c is linear
+/// in inverse depth: 1/z = (n_x x/z + n_y y/z + n_z) / c, with the ray
+/// coordinates x/z, y/z free of range noise; a weighted least-squares fit of
+/// 1/z (variance var(z) / z^4) gives the plane without the tilt bias.
+WeightedPlane weighted_plane(const std::vector<WeightedPoint>& points, const Eigen::Vector3d& up,
+                             const Transform& T_depth_base) {
   WeightedPlane out;
   double total = 0.0;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d normal_matrix = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
   for (const auto& q : points) {
     total += q.w;
     mean += q.w * q.p;
+    const Eigen::Vector3d c = T_depth_base * q.p;
+    if (c.z() <= 0.0) continue;
+    const Eigen::Vector3d ray(c.x() / c.z(), c.y() / c.z(), 1.0);
+    const double z2 = c.z() * c.z();
+    const double w = q.w * z2 * z2;
+    normal_matrix += w * ray * ray.transpose();
+    rhs += w * ray / c.z();
   }
   if (points.size() < 3 || total <= 0.0) return out;
   mean /= total;
+  const Eigen::LDLT<Eigen::Matrix3d> solver(normal_matrix);
+  const Eigen::Vector3d n_over_c = solver.solve(rhs);
+  if (solver.info() != Eigen::Success || !n_over_c.allFinite() || n_over_c.norm() < 1e-9) return out;
+  Eigen::Vector3d normal = (T_depth_base.linear().transpose() * n_over_c).normalized();
+  if (normal.dot(up) < 0.0) normal = -normal;
+  // A point of the fitted plane: the foot of the perpendicular from the sensor.
+  const Eigen::Vector3d foot_cam = n_over_c / n_over_c.squaredNorm();
+  const Eigen::Vector3d foot = T_depth_base.inverse() * foot_cam;
+  out.plane.normal = normal;
+  out.plane.centroid = mean - normal * normal.dot(mean - foot);
+  out.plane.inliers = static_cast<int>(points.size());
+  // In-plane axes: any orthonormal pair; the long one of the spread reads best in a trace.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   for (const auto& q : points) covariance += q.w * (q.p - mean) * (q.p - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance / total);
-  Eigen::Vector3d normal = solver.eigenvectors().col(0).normalized();
-  if (normal.dot(up) < 0.0) normal = -normal;
-  out.plane.normal = normal;
-  out.plane.centroid = mean;
-  out.plane.inliers = static_cast<int>(points.size());
-  out.e1 = solver.eigenvectors().col(2).normalized();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread(covariance / total);
+  Eigen::Vector3d e1 = spread.eigenvectors().col(2);
+  e1 -= normal * normal.dot(e1);
+  if (e1.norm() < 1e-9) e1 = normal.unitOrthogonal();
+  out.e1 = e1.normalized();
   out.e2 = normal.cross(out.e1);
   double unbiased = 0.0;
   double plain = 0.0;
   for (const auto& q : points) {
-    const Eigen::Vector3d d = q.p - mean;
+    const Eigen::Vector3d d = q.p - out.plane.centroid;
     const double r = normal.dot(d);
     unbiased += q.w * r * r;
     plain += r * r;
@@ -97,8 +127,9 @@ WeightedPlane weighted_plane(const std::vector<WeightedPoint>& points, const Eig
 }
 
 /// Weighted plane, refitted without residuals beyond `sigma` of their own expected noise.
-WeightedPlane robust_plane(std::vector<WeightedPoint>& points, const Eigen::Vector3d& up, double sigma) {
-  WeightedPlane fit = weighted_plane(points, up);
+WeightedPlane robust_plane(std::vector<WeightedPoint>& points, const Eigen::Vector3d& up, double sigma,
+                           const Transform& T_depth_base) {
+  WeightedPlane fit = weighted_plane(points, up, T_depth_base);
   for (int round = 0; round < 3; ++round) {
     const double unit_sigma = std::sqrt(std::max(fit.variance, 1e-12));
     std::vector<WeightedPoint> kept;
@@ -110,7 +141,7 @@ WeightedPlane robust_plane(std::vector<WeightedPoint>& points, const Eigen::Vect
     }
     if (kept.size() == points.size() || kept.size() < 8) break;
     points = std::move(kept);
-    fit = weighted_plane(points, up);
+    fit = weighted_plane(points, up, T_depth_base);
   }
   return fit;
 }
@@ -404,7 +435,7 @@ EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv:
       }
     }
     if (inside.size() >= 8) {
-      WeightedPlane fit = robust_plane(inside, normal, options_.outlier_sigma);
+      WeightedPlane fit = robust_plane(inside, normal, options_.outlier_sigma, T_depth_base_);
       if (fit.plane.normal.dot(normal) < std::cos(20.0 * kDegToRad)) return report;  // not this face's plane
       if (options_.floor_parallel_chi2 > 0.0 && calibration_.bin) {
         // The floor normal's tilt from the fitted one, as slopes along e1, e2, against the fit's covariance.

@@ -112,6 +112,41 @@ TEST(EdgeFit, AFlatFaceTakesTheFloorNormalAndATiltedOneKeepsItsOwn) {
   EXPECT_GT(std::acos(measured.T_base_face.linear().col(2).dot(floor_up)), 1e-4);  // noise: never exactly flat
 }
 
+// A small face under the ToF's centimetre of range noise: after the inset the
+// face is hardly wider than the noise is deep, and a principal-axis plane
+// (which takes the noise as isotropic) swings beyond the cup's tolerance on
+// some seeds (the campaign's "tool tilted" grips); the fit along the sensor
+// rays stays at the data's own limit.
+TEST(EdgeFit, ASmallFaceUnderCentimetreNoiseKeepsItsTilt) {
+  EdgeFitOptions measure_only;
+  measure_only.floor_parallel_chi2 = 0.0;  // the measured plane itself, not the floor's
+  double sum_deg = 0.0;
+  double worst_deg = 0.0;
+  constexpr int kSeeds = 16;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    testing::SceneOptions options;
+    options.depth_noise_m = 0.009;
+    options.seed = static_cast<std::uint32_t>(seed);
+    SceneBox box = flat_box(1, 0.02, 0.01, 30.0, {0.085, 0.06, 0.06});
+    box.T_base_box.linear() = box.T_base_box.linear() * Eigen::AngleAxisd(deg_to_rad(8.0), Eigen::Vector3d::UnitX());
+    box.T_base_box.translation().z() += 0.01;
+    const Scene scene = render_scene("small tilted box", {box}, options);
+    const OrganizedCloud cloud = cloud_of(scene);
+    Face face = rough_face(scene.boxes.front(), {0.002, -0.002}, 0.004, 0.0);
+    const EdgeFitReport report =
+        EdgeFitter(measure_only, scene.calibration).fit(face, cloud, cv::Mat(), scene.frames.rgb.bgr);
+    ASSERT_GT(report.plane_points, 20) << "seed " << seed;
+    const Eigen::Vector3d truth = scene.boxes.front().T_base_box.linear().col(2);
+    const double error = rad_to_deg(std::acos(std::min(1.0, face.T_base_face.linear().col(2).dot(truth))));
+    sum_deg += error;
+    worst_deg = std::max(worst_deg, error);
+  }
+  // At this noise a 65 x 40 mm inset holds about 70 points: some 5 deg of
+  // tilt error is the data's own limit; a suction cup takes up to 10.
+  EXPECT_LT(sum_deg / kSeeds, 6.5);
+  EXPECT_LT(worst_deg, 10.0);
+}
+
 TEST(EdgeFit, HigherSurfacesAroundAFaceAreMeasured) {
   // A low box with a tall one pressed against one of its long sides.
   const Scene scene = render_scene(
