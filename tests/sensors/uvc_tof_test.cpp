@@ -87,16 +87,23 @@ TEST_F(UvcTofTest, NegotiatesProbeCommitAndStreamsBitExactFrames) {
 TEST_F(UvcTofTest, GrabNearPicksTheNearestFreshFrame) {
   UvcTofSensor sensor(tof_options(), 0.001);
   sensor.start();
-  expect_exact(sensor.grab(1000ms));
-  std::this_thread::sleep_for(120ms);  // a few frames in the ring
-  const std::uint64_t now = host_now_ns();
-  // A target 50 ms back, with everything since 80 ms back allowed: one of the
-  // kept frames is within half a frame period (16.7 ms at 30 fps) of it.
-  const DepthGrab near = sensor.grab_near(now - 50'000'000, now - 80'000'000, 1000ms);
-  expect_exact(near);
-  const std::uint64_t target = now - 50'000'000;
-  const std::uint64_t skew = near.frame.stamp_ns > target ? near.frame.stamp_ns - target : target - near.frame.stamp_ns;
-  EXPECT_LT(skew, 25'000'000u);
+  const DepthGrab first = sensor.grab(1000ms);
+  expect_exact(first);
+  // Wait for the next frame, so that the ring holds two candidates. Stamps are
+  // host receive times: under load two frames may arrive close together, so
+  // the target is placed by the frames' own stamps, not by the nominal rate.
+  DepthGrab next = first;
+  for (int tries = 0; tries < 200 && next.frame.stamp_ns == first.frame.stamp_ns; ++tries) {
+    std::this_thread::sleep_for(5ms);
+    next = sensor.grab(1000ms);
+  }
+  ASSERT_GT(next.frame.stamp_ns, first.frame.stamp_ns);
+  const std::uint64_t gap = next.frame.stamp_ns - first.frame.stamp_ns;
+  const DepthGrab near_first = sensor.grab_near(first.frame.stamp_ns + gap / 4, first.frame.stamp_ns, 1000ms);
+  expect_exact(near_first);
+  EXPECT_EQ(near_first.frame.stamp_ns, first.frame.stamp_ns);
+  const DepthGrab near_next = sensor.grab_near(next.frame.stamp_ns - gap / 4, first.frame.stamp_ns, 1000ms);
+  EXPECT_EQ(near_next.frame.stamp_ns, next.frame.stamp_ns);
   // Never a frame that began before not_before, however near the target it is.
   const std::uint64_t asked = host_now_ns();
   const DepthGrab fresh = sensor.grab_near(asked - 50'000'000, asked, 1000ms);
