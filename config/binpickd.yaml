@@ -367,6 +367,14 @@ perception:
       # most boxes lie flat, and a small face's plane is uncertain by several degrees), the face
       # takes the floor's normal. 0 = always keep the measured normal. [0 to 100]
       floor_parallel_chi2: 13.8
+      # A side moved further than this inside the depth rectangle must leave depth off the face's
+      # plane behind it; where the depth there is still the face, the line was a tape or print edge
+      # and the side is searched again within this of the depth rectangle (m, about a depth pixel).
+      # 0 = never checked. [0 to 0.1]
+      inward_check_m: 0.007
+      # The median height of the depth between such a side and the depth rectangle within this of
+      # the face's plane counts as the face going on (m). [0.0005 to 0.1]
+      inward_tolerance_m: 0.006
   # 3D localization of the paper profile (PCL chain, HDBSCAN, RANSAC, Mean Shift).
   paper:
     # Voxel grid downsampling.

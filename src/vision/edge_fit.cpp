@@ -226,6 +226,39 @@ double EdgeFitter::visible_side_band(const Eigen::Vector3d& edge_point, const Ei
   return outward.dot(seen - edge_point);
 }
 
+bool EdgeFitter::face_goes_on(const OrganizedCloud& cloud, const Eigen::Vector3d& centre, const Eigen::Vector3d& normal,
+                              const Eigen::Vector3d& outward, const Eigen::Vector3d& along, double half_m,
+                              double half_along_m, double shift_m) const {
+  // Depth pixels (6.5 mm at 1.2 m) sampled densely enough to meet each one in the strip once.
+  constexpr double kSpacing = 0.002;
+  constexpr double kClearOfEitherLine = 0.002;
+  std::vector<int> pixels;
+  for (double u = half_m + shift_m + kClearOfEitherLine; u <= half_m - kClearOfEitherLine; u += kSpacing) {
+    for (double t = -half_along_m; t <= half_along_m; t += kSpacing) {
+      const Eigen::Vector3d q = T_depth_base_ * (centre + outward * u + along * t);
+      if (q.z() <= 0.0) continue;
+      const Eigen::Vector2d uv = calibration_.depth.project(q);
+      const int x = static_cast<int>(std::lround(uv.x()));
+      const int y = static_cast<int>(std::lround(uv.y()));
+      if (x < 0 || y < 0 || x >= cloud.width || y >= cloud.height) continue;
+      const int index = cloud.index(x, y);
+      if (cloud.valid(static_cast<std::size_t>(index))) pixels.push_back(index);
+    }
+  }
+  std::sort(pixels.begin(), pixels.end());
+  pixels.erase(std::unique(pixels.begin(), pixels.end()), pixels.end());
+  constexpr std::size_t kMinPixels = 4;
+  if (pixels.size() < kMinPixels) return false;  // too narrow a strip to say: the image decides
+  std::vector<double> heights;
+  heights.reserve(pixels.size());
+  for (const int index : pixels) {
+    heights.push_back(normal.dot(cloud.points[static_cast<std::size_t>(index)].cast<double>() - centre));
+  }
+  const auto middle = heights.begin() + static_cast<long>(heights.size() / 2);
+  std::nth_element(heights.begin(), middle, heights.end());
+  return std::abs(*middle) <= options_.inward_tolerance_m;
+}
+
 EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude,
                               const cv::Mat& bgr) const {
   EdgeFitReport report;
@@ -310,27 +343,33 @@ EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv:
       }
       return sum / (cap * usable);
     };
-    double best_score = -1e9;
-    double best_strength = 0.0;
-    int best_i0 = reach;
-    SideLine best;
-    for (int s = -slopes; s <= slopes; ++s) {
-      const double slope = s * slope_step;
-      offsets_for(slope);
-      for (int i0 = 0; i0 < span; ++i0) {
-        int clear = 0;
-        const double strength_share = line_score(i0, clear);
-        const double score = strength_share - options_.distance_weight * 0.01 * std::abs((i0 - reach) * step * 1000.0);
-        if (score > best_score) {
-          best_score = score;
-          best_strength = strength_share;
-          best_i0 = i0;
-          best.shift_m = (i0 - reach) * step;
-          best.slope = slope;
-          best.edge_share = static_cast<double>(clear) / usable;
+    // The straight line (shift, slope) of best score starting at sample `first_i0` to `last_i0`.
+    const auto strongest_line = [&](int first_i0, int last_i0, SideLine& line, int& line_i0) {
+      double best_score = -1e9;
+      double line_strength = 0.0;
+      for (int s = -slopes; s <= slopes; ++s) {
+        const double slope = s * slope_step;
+        offsets_for(slope);
+        for (int i0 = std::max(0, first_i0); i0 <= std::min(last_i0, span - 1); ++i0) {
+          int clear = 0;
+          const double strength_share = line_score(i0, clear);
+          const double score =
+              strength_share - options_.distance_weight * 0.01 * std::abs((i0 - reach) * step * 1000.0);
+          if (score > best_score) {
+            best_score = score;
+            line_strength = strength_share;
+            line_i0 = i0;
+            line.shift_m = (i0 - reach) * step;
+            line.slope = slope;
+            line.edge_share = static_cast<double>(clear) / usable;
+          }
         }
       }
-    }
+      return line_strength;
+    };
+    SideLine best;
+    int best_i0 = reach;
+    const double best_strength = strongest_line(0, span - 1, best, best_i0);
     // Seen from the camera, the box's side on this edge may show as a band outside the top face:
     // then the strongest line can be the band's foot. A clear parallel line within the band's
     // predicted width inside it is the top edge.
@@ -355,6 +394,24 @@ EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv:
         best.shift_m = (inner_i0 - reach) * step;
         best.edge_share = static_cast<double>(inner_clear) / usable;
         ++report.side_bands_skipped;
+      }
+    }
+    // A tape stripe or a label edge runs parallel to the box edge a centimetre inside it and can
+    // be stronger than an edge against a box of similar colour. The depth tells them apart where
+    // the neighbour is lower: between such a line and the depth rectangle it still shows the face,
+    // and a clear line near the depth side is the edge. Without one the inner line stays (near a
+    // wall mixed returns can make the depth look like the face's).
+    if (options_.inward_check_m > 0.0 && best.shift_m < -options_.inward_check_m &&
+        face_goes_on(cloud, centre, normal, outward, along, half[static_cast<std::size_t>(axis)], half_along,
+                     best.shift_m)) {
+      const int near = static_cast<int>(std::lround(options_.inward_check_m / step));
+      SideLine outer;
+      int outer_i0 = reach;
+      strongest_line(reach - near, reach + near, outer, outer_i0);
+      if (outer.edge_share >= options_.min_edge_share) {
+        best = outer;
+        best_i0 = outer_i0;
+        ++report.inward_lines_refused;
       }
     }
     if (best.edge_share >= options_.min_edge_share) {

@@ -5,10 +5,14 @@
 #include "binpick/vision/edge_fit.hpp"
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "synthetic_scene.hpp"
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
+#include "binpick/vision/face.hpp"
 #include "binpick/vision/fusion.hpp"
 
 namespace binpick::vision {
@@ -145,6 +149,59 @@ TEST(EdgeFit, ASmallFaceUnderCentimetreNoiseKeepsItsTilt) {
   // tilt error is the data's own limit; a suction cup takes up to 10.
   EXPECT_LT(sum_deg / kSeeds, 6.5);
   EXPECT_LT(worst_deg, 10.0);
+}
+
+/// Paints the quad centre +- half_u * u +- half_v * v (base frame, on the face's plane) into the image.
+void paint_quad(cv::Mat& bgr, const CellCalibration& calibration, const Eigen::Vector3d& centre,
+                const Eigen::Vector3d& u, const Eigen::Vector3d& v, double half_u, double half_v, cv::Scalar colour) {
+  const Transform T_rgb_base = rgb_from_base(calibration);
+  std::vector<cv::Point> corners;
+  for (const auto& [su, sv] : std::vector<std::pair<double, double>>{{1, 1}, {-1, 1}, {-1, -1}, {1, -1}}) {
+    Eigen::Vector2d uv;
+    ASSERT_TRUE(project_to_rgb(calibration.rgb, T_rgb_base, centre + u * (su * half_u) + v * (sv * half_v), uv));
+    corners.emplace_back(cvRound(uv.x()), cvRound(uv.y()));
+  }
+  cv::fillPoly(bgr, std::vector<std::vector<cv::Point>>{corners}, colour, cv::LINE_AA);
+}
+
+// A tape stripe a centimetre inside a long edge, stronger in the image than
+// the edge itself against a lower neighbour of nearly the box's colour: the
+// depth between the stripe and the depth rectangle is still the face, so the
+// side stays at the edge (the campaign's "too small" faces and off-centre grips).
+TEST(EdgeFit, ATapeStripeInsideAnEdgeIsNotTakenForIt) {
+  testing::SceneOptions options;
+  options.depth_noise_m = 0.004;
+  SceneBox plain = flat_box(1, 0.0, 0.0, 15.0, {0.14, 0.07, 0.06});
+  plain.surface = "none";
+  const cv::Vec3b colour = plain.color;
+  Scene scene = render_scene("taped box", {plain}, options);
+  const SceneBox& box = scene.boxes.front();
+  const Eigen::Vector3d centre = true_centre(box);
+  const Eigen::Vector3d u = box.T_base_box.linear().col(0);
+  const Eigen::Vector3d v = box.T_base_box.linear().col(1);
+  const double half_w = box.size.y() / 2.0;
+  cv::Mat& bgr = scene.frames.rgb.bgr;
+  // The neighbour along +v: a slightly lighter carton, lower, against the edge (its outline gone).
+  const cv::Scalar neighbour(colour[0] + 12, colour[1] + 12, colour[2] + 12);
+  paint_quad(bgr, scene.calibration, centre + v * (half_w + 0.03), u, v, box.size.x() / 2.0 + 0.03, 0.03, neighbour);
+  paint_quad(bgr, scene.calibration, centre + v * (half_w - 0.001), u, v, box.size.x() / 2.0, 0.001,
+             cv::Scalar(colour[0], colour[1], colour[2]));
+  // The tape: 48 mm wide, dark, its edge 10 mm inside the +v edge.
+  paint_quad(bgr, scene.calibration, centre + v * (half_w - 0.010 - 0.024), u, v, box.size.x() / 2.0, 0.024,
+             cv::Scalar(40, 60, 90));
+  const OrganizedCloud cloud = cloud_of(scene);
+
+  Face checked = rough_face(box, {0.0, 0.0}, 0.004, 0.0);
+  const EdgeFitReport report = EdgeFitter({}, scene.calibration).fit(checked, cloud, cv::Mat(), bgr);
+  EXPECT_GE(report.inward_lines_refused, 1);
+  EXPECT_NEAR(checked.width_m, box.size.y(), 0.003);
+  EXPECT_LT((checked.T_base_face.translation() - centre).head<2>().norm(), 0.002);
+
+  EdgeFitOptions image_only;
+  image_only.inward_check_m = 0.0;
+  Face unchecked = rough_face(box, {0.0, 0.0}, 0.004, 0.0);
+  EdgeFitter(image_only, scene.calibration).fit(unchecked, cloud, cv::Mat(), bgr);
+  EXPECT_LT(unchecked.width_m, box.size.y() - 0.007);  // what the check is for: the tape edge wins
 }
 
 TEST(EdgeFit, HigherSurfacesAroundAFaceAreMeasured) {

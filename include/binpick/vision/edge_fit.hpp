@@ -37,6 +37,8 @@ struct EdgeFitOptions {
   double border_offset_m = 0.010;   ///< the outline's surroundings are read this far outside it
   double border_height_m = 0.015;   ///< a surrounding point this far above the face's plane is higher
   double floor_parallel_chi2 = 13.8;  ///< a plane this consistent with the bin floor's normal takes it (0 = never)
+  double inward_check_m = 0.007;      ///< a side moved further inside the depth rectangle must leave depth off the face
+  double inward_tolerance_m = 0.006;  ///< depth behind such a side this near the face's plane is still the face
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -82,16 +84,26 @@ struct EdgeFitOptions {
             "flat, and a small face's plane is uncertain by several degrees), the face takes the "
             "floor's normal. 0 = always keep the measured normal.",
             schema::range(0.0, 100.0));
+    v.field("inward_check_m", inward_check_m,
+            "A side moved further than this inside the depth rectangle must leave depth off the face's plane "
+            "behind it; where the depth there is still the face, the line was a tape or print edge and the side is "
+            "searched again within this of the depth rectangle (m, about a depth pixel). 0 = never checked.",
+            schema::range(0.0, 0.1));
+    v.field("inward_tolerance_m", inward_tolerance_m,
+            "The median height of the depth between such a side and the depth rectangle within this of the face's "
+            "plane counts as the face going on (m).",
+            schema::range(0.0005, 0.1));
   }
 };
 
 /// What the fit did to one face.
 struct EdgeFitReport {
-  int sides_snapped = 0;        ///< of 4
-  double edge_share = 0.0;      ///< mean share of sample lines with a clear edge on the snapped sides
-  int plane_points = 0;         ///< depth points of the refit
-  bool floor_parallel = false;  ///< the face took the bin floor's normal
-  int side_bands_skipped = 0;   ///< sides moved inwards from the foot of a visible box side to the top edge
+  int sides_snapped = 0;         ///< of 4
+  double edge_share = 0.0;       ///< mean share of sample lines with a clear edge on the snapped sides
+  int plane_points = 0;          ///< depth points of the refit
+  bool floor_parallel = false;   ///< the face took the bin floor's normal
+  int side_bands_skipped = 0;    ///< sides moved inwards from the foot of a visible box side to the top edge
+  int inward_lines_refused = 0;  ///< inner lines not taken: the depth behind them was still the face
 };
 
 class EdgeFitter {
@@ -109,6 +121,11 @@ class EdgeFitter {
   /// box stands on the bin floor (m; <= 0 when the side faces away from the camera). 0 without a bin.
   double visible_side_band(const Eigen::Vector3d& edge_point, const Eigen::Vector3d& normal,
                            const Eigen::Vector3d& outward) const;
+  /// Whether the depth between a side's depth position (u = `half_m` along `outward`) and `shift_m`
+  /// inside it still lies on the face's plane (median height within inward_tolerance_m).
+  bool face_goes_on(const OrganizedCloud& cloud, const Eigen::Vector3d& centre, const Eigen::Vector3d& normal,
+                    const Eigen::Vector3d& outward, const Eigen::Vector3d& along, double half_m, double half_along_m,
+                    double shift_m) const;
   /// Pixel of a base-frame point, false when behind the camera.
   bool to_pixel(const Eigen::Vector3d& p, cv::Point2d& uv) const;
 
