@@ -363,10 +363,11 @@ perception:
       # A surrounding point this far above the face's plane is a higher surface (m). [0.001 to 0.5]
       border_height_m: 0.015
       # A box lies flat unless its points say otherwise: when the tilt between the refitted plane
-      # and the bin floor is within this chi-square (2 dof, from the fit's own noise; 13.8 = 99.9 %:
-      # most boxes lie flat, and a small face's plane is uncertain by several degrees), the face
-      # takes the floor's normal. 0 = always keep the measured normal. [0 to 100]
-      floor_parallel_chi2: 13.8
+      # and the bin floor is within this chi-square (2 dof, from the fit's own residuals), the face
+      # takes the floor's normal. Most boxes lie flat, a small face's plane is uncertain by several
+      # degrees, and mixed and multipath returns make the residuals understate it: 25 (a 5-sigma
+      # tilt) rather than the 99.9 % point 13.8. 0 = always keep the measured normal. [0 to 100]
+      floor_parallel_chi2: 25
       # A side moved further than this inside the depth rectangle must leave depth off the face's
       # plane behind it; where the depth there is still the face, the line was a tape or print edge
       # and the side is searched again within this of the depth rectangle (m, about a depth pixel).

@@ -36,7 +36,7 @@ struct EdgeFitOptions {
   double inner_edge_ratio = 0.5;    ///< an inner line this strong (share of the best) within that band is the top edge
   double border_offset_m = 0.010;   ///< the outline's surroundings are read this far outside it
   double border_height_m = 0.015;   ///< a surrounding point this far above the face's plane is higher
-  double floor_parallel_chi2 = 13.8;  ///< a plane this consistent with the bin floor's normal takes it (0 = never)
+  double floor_parallel_chi2 = 25.0;  ///< a plane this consistent with the bin floor's normal takes it (0 = never)
   double inward_check_m = 0.007;      ///< a side moved further inside the depth rectangle must leave depth off the face
   double inward_tolerance_m = 0.006;  ///< depth behind such a side this near the face's plane is still the face
 
@@ -80,9 +80,10 @@ struct EdgeFitOptions {
             "A surrounding point this far above the face's plane is a higher surface (m).", schema::range(0.001, 0.5));
     v.field("floor_parallel_chi2", floor_parallel_chi2,
             "A box lies flat unless its points say otherwise: when the tilt between the refitted plane and the bin "
-            "floor is within this chi-square (2 dof, from the fit's own noise; 13.8 = 99.9 %: most boxes lie "
-            "flat, and a small face's plane is uncertain by several degrees), the face takes the "
-            "floor's normal. 0 = always keep the measured normal.",
+            "floor is within this chi-square (2 dof, from the fit's own residuals), the face takes the floor's normal. "
+            "Most boxes lie flat, a small face's plane is uncertain by several degrees, and mixed and multipath "
+            "returns make the residuals understate it: 25 (a 5-sigma tilt) rather than the 99.9 % point 13.8. "
+            "0 = always keep the measured normal.",
             schema::range(0.0, 100.0));
     v.field("inward_check_m", inward_check_m,
             "A side moved further than this inside the depth rectangle must leave depth off the face's plane "
