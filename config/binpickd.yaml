@@ -376,6 +376,11 @@ perception:
       # The median height of the depth between such a side and the depth rectangle within this of
       # the face's plane counts as the face going on (m). [0.0005 to 0.1]
       inward_tolerance_m: 0.006
+      # A depth point inside the snapped rectangle this far above the face's plane belongs to
+      # something lying on the face (a box whose own top the depth or the image lost, e.g. glossy):
+      # it is left out of the refit and counted in the face's raised share (m). About three times
+      # the ToF noise. [0.005 to 0.5]
+      raised_height_m: 0.03
   # 3D localization of the paper profile (PCL chain, HDBSCAN, RANSAC, Mean Shift).
   paper:
     # Voxel grid downsampling.
@@ -479,6 +484,10 @@ perception:
     # A face with more than this share of its outline against a higher surface may be partly hidden
     # or have a box on it: offered only when no other face is (1 = off). [0 to 1]
     max_higher_border: 0.25
+    # A face with more than this share of the depth points inside it well above its plane
+    # (perception.fast.edge_fit.raised_height_m) carries something, even where no face was found for
+    # it: covered (1 = off). ToF noise alone puts well under 1 % there. [0 to 1]
+    max_raised_share: 0.08
 
 # The pick / rescan loop, the barcode zone and the handoff log.
 cell:

@@ -491,6 +491,14 @@ EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv:
         inside.push_back({p, w});
       }
     }
+    // Something lying on the face shows as points well above it; they are not the face.
+    const std::size_t measured = inside.size();
+    inside.erase(
+        std::remove_if(inside.begin(), inside.end(),
+                       [&](const WeightedPoint& q) { return normal.dot(q.p - centre) > options_.raised_height_m; }),
+        inside.end());
+    report.raised_points = static_cast<int>(measured - inside.size());
+    face.raised_share = measured > 0 ? static_cast<double>(report.raised_points) / measured : 0.0;
     if (inside.size() >= 8) {
       WeightedPlane fit = robust_plane(inside, normal, options_.outlier_sigma, T_depth_base_);
       if (fit.plane.normal.dot(normal) < std::cos(20.0 * kDegToRad)) return report;  // not this face's plane

@@ -118,7 +118,7 @@ RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
       reject("hollow");
       continue;
     }
-    bool free = true;
+    bool free = face.raised_share <= options_.max_raised_share;
     for (std::size_t j = 0; j < faces.size() && free; ++j) {
       if (j != k && covers(faces[j], face)) free = false;
     }

@@ -14,6 +14,7 @@
 
 #include "binpick/vision/face.hpp"
 #include "binpick/vision/fusion.hpp"
+#include "binpick/vision/ranking.hpp"
 
 namespace binpick::vision {
 namespace {
@@ -202,6 +203,32 @@ TEST(EdgeFit, ATapeStripeInsideAnEdgeIsNotTakenForIt) {
   Face unchecked = rough_face(box, {0.0, 0.0}, 0.004, 0.0);
   EdgeFitter(image_only, scene.calibration).fit(unchecked, cloud, cv::Mat(), bgr);
   EXPECT_LT(unchecked.width_m, box.size.y() - 0.007);  // what the check is for: the tape edge wins
+}
+
+// A small box on a large one whose own top the depth lost (glossy film
+// saturates the ToF) leaves a few of its points inside the large face's
+// rectangle: they are counted, not fitted (they would tilt the plane).
+TEST(EdgeFit, PointsOfSomethingLyingOnTheFaceAreCountedNotFitted) {
+  testing::SceneOptions options;
+  options.depth_noise_m = 0.004;
+  SceneBox base = flat_box(1, 0.0, 0.0, 10.0, {0.20, 0.14, 0.06});
+  SceneBox on_top = flat_box(2, 0.05, 0.02, 10.0, {0.08, 0.07, 0.04}, 0.06);
+  on_top.rests_on = {1};
+  const Scene scene = render_scene("box on a box", {base, on_top}, options);
+  const OrganizedCloud cloud = cloud_of(scene);
+  const EdgeFitter fitter({}, scene.calibration);
+  const Eigen::Vector3d floor_up = scene.calibration.bin->T_base_bin.linear().col(2);
+
+  Face below = rough_face(scene.boxes[0], {0.002, 0.002}, 0.004, 0.0);
+  const EdgeFitReport report = fitter.fit(below, cloud, cv::Mat(), scene.frames.rgb.bgr);
+  EXPECT_GT(report.raised_points, 20);
+  EXPECT_GT(below.raised_share, RankingOptions{}.max_raised_share);
+  EXPECT_NEAR(below.T_base_face.linear().col(2).dot(floor_up), 1.0, 1e-6);
+  EXPECT_NEAR(below.T_base_face.translation().z(), true_centre(scene.boxes[0]).z(), 0.002);
+
+  Face top = rough_face(scene.boxes[1], {0.001, 0.001}, 0.002, 0.0);
+  fitter.fit(top, cloud, cv::Mat(), scene.frames.rgb.bgr);
+  EXPECT_EQ(top.raised_share, 0.0);
 }
 
 TEST(EdgeFit, HigherSurfacesAroundAFaceAreMeasured) {

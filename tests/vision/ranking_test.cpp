@@ -81,6 +81,18 @@ TEST(PickRanker, ARingWithNothingUnderTheCupIsRefused) {
   EXPECT_EQ(s.rejected.at("hollow"), 1);
 }
 
+TEST(PickRanker, AFaceCarryingSomethingNoFaceWasFoundForIsCovered) {
+  Face loaded = face(0.0, 0.0, 0.10, 0.2, 0.15);
+  loaded.raised_share = 0.12;  // a glossy box on it: its top lost, a few of its points left
+  Face clear = face(0.0, 0.0, 0.10, 0.2, 0.15);
+  clear.raised_share = 0.01;  // noise
+  const PickRanker ranker(RankingOptions{}, bin());
+  const RankingSummary s = ranker.rank({loaded});
+  EXPECT_TRUE(s.candidates.empty());
+  EXPECT_EQ(s.rejected.at("covered"), 1);
+  EXPECT_EQ(ranker.rank({clear}).candidates.size(), 1u);
+}
+
 TEST(DetectionJson, WritesTheSpecFieldsAndReadsThemBack) {
   DetectionResult result;
   BoxCandidate c;

@@ -39,6 +39,7 @@ struct EdgeFitOptions {
   double floor_parallel_chi2 = 25.0;  ///< a plane this consistent with the bin floor's normal takes it (0 = never)
   double inward_check_m = 0.007;      ///< a side moved further inside the depth rectangle must leave depth off the face
   double inward_tolerance_m = 0.006;  ///< depth behind such a side this near the face's plane is still the face
+  double raised_height_m = 0.030;     ///< a depth point this far above the face inside it lies on something on it
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -94,6 +95,11 @@ struct EdgeFitOptions {
             "The median height of the depth between such a side and the depth rectangle within this of the face's "
             "plane counts as the face going on (m).",
             schema::range(0.0005, 0.1));
+    v.field("raised_height_m", raised_height_m,
+            "A depth point inside the snapped rectangle this far above the face's plane belongs to something lying "
+            "on the face (a box whose own top the depth or the image lost, e.g. glossy): it is left out of the "
+            "refit and counted in the face's raised share (m). About three times the ToF noise.",
+            schema::range(0.005, 0.5));
   }
 };
 
@@ -105,6 +111,7 @@ struct EdgeFitReport {
   bool floor_parallel = false;   ///< the face took the bin floor's normal
   int side_bands_skipped = 0;    ///< sides moved inwards from the foot of a visible box side to the top edge
   int inward_lines_refused = 0;  ///< inner lines not taken: the depth behind them was still the face
+  int raised_points = 0;         ///< depth points inside the rectangle well above the face, left out of the refit
 };
 
 class EdgeFitter {

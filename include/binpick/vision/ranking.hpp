@@ -31,6 +31,7 @@ struct RankingOptions {
   double min_cup_support = 0.5;        ///< share of the face's point density that must lie under the cup
   int min_box_points = 30;             ///< fewer depth points make noise or a wall edge, not a box
   double max_higher_border = 0.25;     ///< a face with more of its outline against higher surfaces may be hidden
+  double max_raised_share = 0.08;      ///< a face with more of its points well above it carries something
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -66,6 +67,11 @@ struct RankingOptions {
     v.field("max_higher_border", max_higher_border,
             "A face with more than this share of its outline against a higher surface may be partly hidden or have "
             "a box on it: offered only when no other face is (1 = off).",
+            schema::range(0.0, 1.0));
+    v.field("max_raised_share", max_raised_share,
+            "A face with more than this share of the depth points inside it well above its plane "
+            "(perception.fast.edge_fit.raised_height_m) carries something, even where no face was found for it: "
+            "covered (1 = off). ToF noise alone puts well under 1 % there.",
             schema::range(0.0, 1.0));
   }
 };
