@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "lap_timer.hpp"
+#include <opencv2/core/utility.hpp>
 
 #include "binpick/vision/edge_fit.hpp"
 #include "binpick/vision/organized.hpp"
@@ -34,6 +35,20 @@ cv::Rect bin_roi_in_rgb(const CellCalibration& calibration) {
   const cv::Rect clipped = box & whole;
   return clipped.area() > 0 ? clipped : whole;
 }
+
+namespace {
+
+/// Runs `job(i)` for i in [0, count) on OpenCV's worker threads. The per-face stages are
+/// independent and write only their own slot, so the result is the same as in order.
+template <class Job>
+void for_each_index(int count, const Job& job) {
+  if (count <= 0) return;
+  cv::parallel_for_(cv::Range(0, count), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) job(i);
+  });
+}
+
+}  // namespace
 
 class Pipeline::Impl {
  public:
@@ -72,12 +87,13 @@ class Pipeline::Impl {
     std::vector<Plane> planes;
     std::vector<std::vector<Eigen::Vector3f>> supports;
     const auto fit_all = [&] {
-      planes.clear();
+      const int count = static_cast<int>(regions.pixels.size());
+      planes.assign(regions.pixels.size(), Plane{});
       supports.assign(regions.pixels.size(), {});
-      for (std::size_t r = 0; r < regions.pixels.size(); ++r) {
-        planes.push_back(
-            plane_fitter.fit(trace.cloud, regions, static_cast<int>(r), Eigen::Vector3d::UnitZ(), supports[r]));
-      }
+      for_each_index(count, [&](int r) {
+        planes[static_cast<std::size_t>(r)] =
+            plane_fitter.fit(trace.cloud, regions, r, Eigen::Vector3d::UnitZ(), supports[static_cast<std::size_t>(r)]);
+      });
     };
     fit_all();
     const int joins = merger.merge(trace.cloud, static_cast<int>(segmentation.segments.size()), planes, regions);
@@ -85,34 +101,43 @@ class Pipeline::Impl {
     if (joins > 0) fit_all();
     result.counts["planes"] = static_cast<int>(planes.size());
     clock.lap("plane_fit");
-    std::vector<Face> faces;
-    for (std::size_t r = 0; r < regions.pixels.size(); ++r) {
-      Face face = outliner.outline(trace.cloud, regions.pixels[r], planes[r], segmentation);
-      face.support = std::move(supports[r]);
-      faces.push_back(std::move(face));
-    }
+    std::vector<Face> faces(regions.pixels.size());
+    for_each_index(static_cast<int>(faces.size()), [&](int r) {
+      const auto k = static_cast<std::size_t>(r);
+      faces[k] = outliner.outline(trace.cloud, regions.pixels[k], planes[k], segmentation);
+      faces[k].support = std::move(supports[k]);
+    });
     clock.lap("outline");
-    for (Face& face : faces) {
-      if (!is_box_face_candidate(face) || face.rgb_outline) {
-        trace.faces.push_back(std::move(face));
-        continue;
+    std::vector<std::vector<Face>> parts(faces.size());
+    for_each_index(static_cast<int>(faces.size()), [&](int r) {
+      const auto k = static_cast<std::size_t>(r);
+      if (!is_box_face_candidate(faces[k]) || faces[k].rgb_outline) {
+        parts[k].push_back(std::move(faces[k]));
+        return;
       }
-      for (Face& part : seams.split(face, bgr)) {
+      parts[k] = seams.split(faces[k], bgr);
+      for (Face& part : parts[k]) {
         if (part.mask_rgb_polygon.empty()) part.mask_rgb_polygon = outliner.rectangle_in_rgb(part);
-        trace.faces.push_back(std::move(part));
       }
+    });
+    for (std::vector<Face>& split : parts) {
+      for (Face& part : split) trace.faces.push_back(std::move(part));
     }
     result.counts["faces_after_seams"] = static_cast<int>(trace.faces.size());
     clock.lap("seam_split");
     // The refit uses the unsmoothed depth: smoothing pulls pixels near an edge towards the floor.
     const OrganizedCloud raw = fusion.fuse(depth_m, cv::Mat(), cv::Mat());
-    int snapped = 0, floor_parallel = 0;
-    for (Face& face : trace.faces) {
-      if (!is_box_face_candidate(face)) continue;
-      const EdgeFitReport fitted = edges.fit(face, raw, amplitude, bgr);
-      if (fitted.sides_snapped > 0) ++snapped;
-      if (fitted.floor_parallel) ++floor_parallel;
+    std::vector<EdgeFitReport> fitted(trace.faces.size());
+    for_each_index(static_cast<int>(trace.faces.size()), [&](int f) {
+      Face& face = trace.faces[static_cast<std::size_t>(f)];
+      if (!is_box_face_candidate(face)) return;
+      fitted[static_cast<std::size_t>(f)] = edges.fit(face, raw, amplitude, bgr);
       face.higher_border = edges.higher_border(face, trace.cloud);
+    });
+    int snapped = 0, floor_parallel = 0;
+    for (const EdgeFitReport& report : fitted) {
+      if (report.sides_snapped > 0) ++snapped;
+      if (report.floor_parallel) ++floor_parallel;
     }
     result.counts["faces_edge_fitted"] = snapped;
     result.counts["faces_floor_parallel"] = floor_parallel;
