@@ -286,6 +286,30 @@ perception:
       max_angle_deg: 5
       # Largest distance of one region's centroid from the other's plane (m). [0 to 0.1]
       max_offset_m: 0.008
+    # Regions that are not rectangles cut through their concave corners.
+    concave_split:
+      # Cut regions that are not rectangles (touching boxes of nearly one height) through their
+      # concave corners.
+      enabled: true
+      # Regions with fewer grid pixels are not cut. [10 to 100000]
+      min_region_pixels: 150
+      # Regions with more grid pixels are the floor or a wall and are not cut. [10 to 1e+06]
+      max_region_pixels: 6000
+      # A region filling more than this share of its minimum-area rectangle is one face. [0.1 to 1]
+      max_fill: 0.85
+      # A concave corner reaches at least this far into the hull (grid pixels). [0.5 to 50]
+      min_defect_px: 2.5
+      # Each part of a cut holds at least this many grid pixels. [1 to 100000]
+      min_part_pixels: 40
+      # A cut is made when the parts fill their rectangles this much better than the region fills
+      # its own. [0 to 1]
+      min_gain: 0.05
+      # Depth in the region's convex hull this far above its plane is a box lying on it; a quarter
+      # of the hull outside the region that high, or half of it without depth, and it is not cut
+      # (m). [0.001 to 0.5]
+      occluder_height_m: 0.015
+      # Most cuts made in one region. [0 to 10]
+      max_cuts: 2
     # Robust plane per face.
     plane_fit:
       # Refits after dropping outliers. [0 to 10]

@@ -598,3 +598,180 @@ std::vector<Face> SeamSplitter::split(const Face& face, const cv::Mat& bgr) cons
 }
 
 }  // namespace binpick::vision
+
+namespace binpick::vision {
+
+namespace {
+
+/// Area of a contour over the area of its minimum-area rectangle (both on pixel centres); 0 when degenerate.
+double rectangle_fill(const std::vector<cv::Point>& contour) {
+  if (contour.size() < 3) return 0.0;
+  const cv::RotatedRect rect = cv::minAreaRect(contour);
+  const double rect_area = static_cast<double>(rect.size.width) * static_cast<double>(rect.size.height);
+  return rect_area > 1.0 ? cv::contourArea(contour) / rect_area : 0.0;
+}
+
+/// The largest external contour of a binary mask.
+std::vector<cv::Point> largest_contour(const cv::Mat& mask) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  std::size_t best = 0;
+  double best_area = -1.0;
+  for (std::size_t k = 0; k < contours.size(); ++k) {
+    const double area = cv::contourArea(contours[k]);
+    if (area > best_area) {
+      best_area = area;
+      best = k;
+    }
+  }
+  return contours.empty() ? std::vector<cv::Point>{} : contours[best];
+}
+
+/// A cut of a region's mask along one line: the two largest parts and how well they fill their rectangles.
+struct Cut {
+  cv::Mat labels;
+  int part_a = -1;  ///< larger part's label (keeps the region)
+  int part_b = -1;  ///< the new region's label
+  double fill = 0.0;
+};
+
+Cut cut_along(const cv::Mat& mask, const cv::Point2f& from, const cv::Point2f& to, int min_part_pixels) {
+  Cut cut;
+  cv::Mat parts = mask.clone();
+  cv::line(parts, from, to, cv::Scalar(0), 2, cv::LINE_8);
+  cv::Mat stats, centroids;
+  const int count = cv::connectedComponentsWithStats(parts, cut.labels, stats, centroids, 4, CV_32S);
+  std::vector<std::pair<int, int>> by_area;  // (pixels, label)
+  for (int label = 1; label < count; ++label) {
+    const int area = stats.at<int>(label, cv::CC_STAT_AREA);
+    if (area >= min_part_pixels) by_area.emplace_back(area, label);
+  }
+  if (by_area.size() < 2) return cut;
+  std::sort(by_area.rbegin(), by_area.rend());
+  cut.part_a = by_area[0].second;
+  cut.part_b = by_area[1].second;
+  double weighted = 0.0;
+  for (int k = 0; k < 2; ++k) {
+    const cv::Mat part = cut.labels == by_area[static_cast<std::size_t>(k)].second;
+    weighted += rectangle_fill(largest_contour(part)) * by_area[static_cast<std::size_t>(k)].first;
+  }
+  cut.fill = weighted / (by_area[0].first + by_area[1].first);
+  return cut;
+}
+
+}  // namespace
+
+int ConcaveSplitter::split(const OrganizedCloud& cloud, const std::vector<Plane>& planes, Regions& regions) const {
+  if (!options_.enabled) return 0;
+  std::vector<Plane> plane_of = planes;
+  std::vector<int> cuts_of(regions.pixels.size(), 0);
+  int cuts = 0;
+  constexpr int kPad = 2;
+  std::size_t r = 0;
+  while (r < regions.pixels.size()) {
+    const std::vector<int>& pixels = regions.pixels[r];
+    const int n = static_cast<int>(pixels.size());
+    if (n < options_.min_region_pixels || n > options_.max_region_pixels || cuts_of[r] >= options_.max_cuts ||
+        r >= plane_of.size()) {
+      ++r;
+      continue;
+    }
+    int x0 = cloud.width, y0 = cloud.height, x1 = -1, y1 = -1;
+    for (const int i : pixels) {
+      x0 = std::min(x0, i % cloud.width);
+      x1 = std::max(x1, i % cloud.width);
+      y0 = std::min(y0, i / cloud.width);
+      y1 = std::max(y1, i / cloud.width);
+    }
+    cv::Mat mask(y1 - y0 + 1 + 2 * kPad, x1 - x0 + 1 + 2 * kPad, CV_8UC1, cv::Scalar(0));
+    for (const int i : pixels) mask.at<std::uint8_t>(i / cloud.width - y0 + kPad, i % cloud.width - x0 + kPad) = 255;
+    // Dropout holes and ragged borders are not concave corners.
+    cv::Mat solid;
+    cv::morphologyEx(mask, solid, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+    const std::vector<cv::Point> contour = largest_contour(solid);
+    const double fill = rectangle_fill(contour);
+    std::vector<cv::Vec4i> defects;
+    if (fill > 0.0 && fill < options_.max_fill && contour.size() >= 8) {
+      std::vector<int> hull;
+      cv::convexHull(contour, hull, false, false);
+      try {
+        if (hull.size() >= 3) cv::convexityDefects(contour, hull, defects);
+      } catch (const cv::Exception&) {
+        defects.clear();  // a self-touching contour: left as it is
+      }
+    }
+    std::erase_if(defects, [&](const cv::Vec4i& d) { return d[3] / 256.0 < options_.min_defect_px; });
+    if (defects.empty()) {
+      ++r;
+      continue;
+    }
+    std::sort(defects.begin(), defects.end(), [](const cv::Vec4i& a, const cv::Vec4i& b) { return a[3] > b[3]; });
+    // The concavity must be seen, and not higher: a higher box lying on the region makes a covered
+    // face, and a glossy face's saturated part leaves a hole without depth, not a second box.
+    std::vector<cv::Point> hull_points;
+    cv::convexHull(contour, hull_points);
+    cv::Mat in_hull(mask.size(), CV_8UC1, cv::Scalar(0));
+    cv::fillConvexPoly(in_hull, hull_points, cv::Scalar(255));
+    int missing = 0, seen = 0, higher = 0;
+    for (int y = 0; y < in_hull.rows; ++y) {
+      for (int x = 0; x < in_hull.cols; ++x) {
+        if (in_hull.at<std::uint8_t>(y, x) == 0 || mask.at<std::uint8_t>(y, x) != 0) continue;
+        const int gx = x + x0 - kPad, gy = y + y0 - kPad;
+        if (gx < 0 || gy < 0 || gx >= cloud.width || gy >= cloud.height) continue;
+        ++missing;
+        const auto i = static_cast<std::size_t>(cloud.index(gx, gy));
+        if (!cloud.valid(i)) continue;
+        ++seen;
+        if (plane_of[r].distance(cloud.points[i].cast<double>()) > options_.occluder_height_m) ++higher;
+      }
+    }
+    if (seen * 2 < missing || higher * 4 > seen) {
+      ++r;
+      continue;
+    }
+    // Cuts: between the two deepest concave corners, and from the deepest one along either side meeting there.
+    const auto at = [&](int k) {
+      const int m = static_cast<int>(contour.size());
+      return cv::Point2f(contour[static_cast<std::size_t>(((k % m) + m) % m)]);
+    };
+    const float reach = static_cast<float>(mask.cols + mask.rows);
+    std::vector<std::pair<cv::Point2f, cv::Point2f>> lines;
+    const cv::Point2f corner = at(defects[0][2]);
+    if (defects.size() >= 2) {
+      const cv::Point2f other = at(defects[1][2]);
+      const cv::Point2f d = other - corner;
+      const float length = std::hypot(d.x, d.y);
+      if (length > 0.0f) lines.emplace_back(corner - d * (2.0f / length), other + d * (2.0f / length));
+    }
+    constexpr int kSideSpan = 4;  // contour points over which a side's direction is read
+    for (const cv::Point2f& side : {corner - at(defects[0][2] - kSideSpan), corner - at(defects[0][2] + kSideSpan)}) {
+      const float length = std::hypot(side.x, side.y);
+      if (length > 0.0f) lines.emplace_back(corner, corner + side * (reach / length));
+    }
+    Cut best;
+    for (const auto& [from, to] : lines) {
+      Cut cut = cut_along(mask, from, to, options_.min_part_pixels);
+      if (cut.part_b >= 0 && cut.fill > best.fill) best = std::move(cut);
+    }
+    if (best.part_b < 0 || best.fill < fill + options_.min_gain) {
+      ++r;
+      continue;
+    }
+    const int part = static_cast<int>(regions.pixels.size());
+    std::vector<int> kept, moved;
+    for (const int i : regions.pixels[r]) {
+      const int label = best.labels.at<int>(i / cloud.width - y0 + kPad, i % cloud.width - x0 + kPad);
+      (label == best.part_b ? moved : kept).push_back(i);
+    }
+    for (const int i : moved) regions.id[static_cast<std::size_t>(i)] = part;
+    regions.pixels[r] = std::move(kept);
+    regions.pixels.push_back(std::move(moved));
+    plane_of.push_back(plane_of[r]);
+    cuts_of.push_back(cuts_of[r] + 1);
+    ++cuts_of[r];
+    ++cuts;  // r is looked at again: a region may need a second cut
+  }
+  return cuts;
+}
+
+}  // namespace binpick::vision

@@ -63,6 +63,7 @@ class Pipeline::Impl {
         normals(opts.fast.normals),
         grower(opts.fast.region_growing),
         merger(opts.fast.segment_merge),
+        concave(opts.fast.concave_split),
         plane_fitter(opts.fast.plane_fit),
         outliner(opts.fast.outline, calib),
         seams(opts.fast.seam_split, calib),
@@ -99,6 +100,9 @@ class Pipeline::Impl {
     const int joins = merger.merge(trace.cloud, static_cast<int>(segmentation.segments.size()), planes, regions);
     result.counts["fragments_joined"] = joins;
     if (joins > 0) fit_all();
+    const int cuts = concave.split(trace.cloud, planes, regions);
+    result.counts["regions_cut"] = cuts;
+    if (cuts > 0) fit_all();
     result.counts["planes"] = static_cast<int>(planes.size());
     clock.lap("plane_fit");
     std::vector<Face> faces(regions.pixels.size());
@@ -187,6 +191,7 @@ class Pipeline::Impl {
   OrganizedNormals normals;
   RegionGrower grower;
   SegmentMerger merger;
+  ConcaveSplitter concave;
   PlaneFitter plane_fitter;
   FaceOutliner outliner;
   SeamSplitter seams;

@@ -142,5 +142,54 @@ TEST(FastProfileDefault, KeepsTwoBoxesOfOneHeightApartWhenTheirGridBoxesOverlap)
   for (const auto& m : e.matches) EXPECT_LE(m.centre_error_mm, 3.0) << "box " << m.box_id;
 }
 
+// Two touching boxes whose tops differ by less than the depth noise grow into
+// one paddle-shaped region; no seam runs across all of it. Cut through its
+// concave corners, each box is found with its own size (the README demo's
+// last two boxes ended the bin with NO_PICK).
+TEST(FastProfileDefault, CutsAPaddleOfTwoTouchingBoxesThroughItsConcaveCorners) {
+  using testing::flat_box;
+  testing::SceneOptions noise;
+  noise.seed = 3;
+  const Scene scene = testing::render_scene(
+      "paddle",
+      {flat_box(1, -0.05, -0.02, 0.0, {0.20, 0.16, 0.10}), flat_box(2, 0.098, 0.03, 25.0, {0.10, 0.06, 0.097})}, noise);
+  PerceptionOptions options = low_noise_options();
+  options.fast.region_growing.max_plane_distance_m = 0.008;  // 3 mm apart: one region
+  options.fast.seam_split.enabled = false;                   // the seam check is not what is tested
+  const auto found = [&](const PerceptionOptions& o) {
+    Pipeline pipeline(o, scene.calibration);
+    const DetectionResult result = pipeline.detect(scene.frames);
+    EXPECT_TRUE(result.ok()) << result.termination;
+    const FrameEvaluation e = evaluate_frame(result.candidates, scene.truth);
+    print("paddle", e, result);
+    return e;
+  };
+  const FrameEvaluation cut = found(options);
+  EXPECT_EQ(cut.true_positives, 2);
+  EXPECT_EQ(cut.false_positives, 0);
+  for (const auto& m : cut.matches) EXPECT_LE(m.centre_error_mm, 3.0) << "box " << m.box_id;
+  PerceptionOptions uncut = options;
+  uncut.fast.concave_split.enabled = false;
+  EXPECT_LT(found(uncut).true_positives, 2);  // one region, one wrong face
+}
+
+// A box lying on a larger one's corner leaves an L-shaped region of the lower
+// box: that concavity is made by something higher, and the lower box is not
+// offered as two free faces.
+TEST(FastProfileDefault, DoesNotCutTheLShapeLeftAroundABoxLyingOnAnother) {
+  using testing::flat_box;
+  testing::SceneBox top = flat_box(2, 0.04, 0.035, 0.0, {0.12, 0.09, 0.05}, 0.10);
+  top.rests_on = {1};
+  const Scene scene = testing::render_scene("box on a corner", {flat_box(1, 0.0, 0.0, 0.0, {0.20, 0.16, 0.10}), top});
+  Pipeline pipeline(low_noise_options(), scene.calibration);
+  const DetectionResult result = pipeline.detect(scene.frames);
+  ASSERT_TRUE(result.ok()) << result.termination;
+  const FrameEvaluation e = evaluate_frame(result.candidates, scene.truth);
+  print("box on a corner", e, result);
+  EXPECT_EQ(e.true_positives, 1);
+  EXPECT_EQ(e.false_positives, 0);
+  EXPECT_TRUE(e.rank0_free);
+}
+
 }  // namespace
 }  // namespace binpick::vision

@@ -19,6 +19,7 @@ struct FastLocalizerOptions {
   OrganizedNormalsOptions normals;
   RegionGrowingOptions region_growing;
   SegmentMergeOptions segment_merge;
+  ConcaveSplitOptions concave_split;
   PlaneFitOptions plane_fit;
   OutlineOptions outline;
   SeamSplitOptions seam_split;
@@ -34,10 +35,12 @@ struct FastLocalizerOptions {
     v.section("normals", normals, "Normals from pixel neighbourhoods.");
     v.section("region_growing", region_growing, "Faces grown over the grid.");
     v.section("segment_merge", segment_merge, "Fragments of one face joined by their RGB segment.");
+    v.section("concave_split", concave_split, "Regions that are not rectangles cut through their concave corners.");
     v.section("plane_fit", plane_fit, "Robust plane per face.");
     v.section("outline", outline, "Face centre and long side from the RGB outline.");
     v.section("seam_split", seam_split, "Faces cut along RGB seams (boxes of equal height side by side).");
-    v.section("edge_fit", edge_fit, "Face rectangles snapped to the box edges in the RGB image, plane refitted inside.");
+    v.section("edge_fit", edge_fit,
+              "Face rectangles snapped to the box edges in the RGB image, plane refitted inside.");
   }
 };
 

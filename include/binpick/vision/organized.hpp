@@ -229,6 +229,61 @@ class SegmentMerger {
   SegmentMergeOptions options_;
 };
 
+/// Two touching boxes whose tops differ by less than the depth noise grow into
+/// one region shaped like a T, an L or a paddle: no box top, and its rectangle
+/// is larger than either box (the README demo's last two boxes). A region that
+/// fills its minimum-area rectangle poorly is cut through its concave corners
+/// when the parts are rectangles. A concavity made by a higher box lying on
+/// the region (a covered face) or by depth lost on a glossy face is left
+/// alone: most of what the region misses of its convex hull must be measured,
+/// and at most a quarter of it higher than the region.
+struct ConcaveSplitOptions {
+  bool enabled = true;
+  int min_region_pixels = 150;       ///< smaller regions are left as they are
+  int max_region_pixels = 6000;      ///< larger ones are the floor or a wall, never one box top
+  double max_fill = 0.85;            ///< regions filling more of their rectangle than this are left as they are
+  double min_defect_px = 2.5;        ///< a concave corner must reach this far into the convex hull (grid pixels)
+  int min_part_pixels = 40;          ///< each part must hold this many pixels
+  double min_gain = 0.05;            ///< the parts' fill must beat the region's by this much
+  double occluder_height_m = 0.015;  ///< hull pixels this far above the region's plane mean a box lies on it
+  int max_cuts = 2;                  ///< most cuts per region
+
+  template <class Visitor>
+  void describe(Visitor& v) {
+    v.field("enabled", enabled,
+            "Cut regions that are not rectangles (touching boxes of nearly one height) through "
+            "their concave corners.");
+    v.field("min_region_pixels", min_region_pixels, "Regions with fewer grid pixels are not cut.",
+            schema::range(10, 100000));
+    v.field("max_region_pixels", max_region_pixels,
+            "Regions with more grid pixels are the floor or a wall and are not cut.", schema::range(10, 1000000));
+    v.field("max_fill", max_fill, "A region filling more than this share of its minimum-area rectangle is one face.",
+            schema::range(0.1, 1.0));
+    v.field("min_defect_px", min_defect_px, "A concave corner reaches at least this far into the hull (grid pixels).",
+            schema::range(0.5, 50.0));
+    v.field("min_part_pixels", min_part_pixels, "Each part of a cut holds at least this many grid pixels.",
+            schema::range(1, 100000));
+    v.field("min_gain", min_gain,
+            "A cut is made when the parts fill their rectangles this much better than the region fills its own.",
+            schema::range(0.0, 1.0));
+    v.field("occluder_height_m", occluder_height_m,
+            "Depth in the region's convex hull this far above its plane is a box lying on it; a quarter of the hull "
+            "outside the region that high, or half of it without depth, and it is not cut (m).",
+            schema::range(0.001, 0.5));
+    v.field("max_cuts", max_cuts, "Most cuts made in one region.", schema::range(0, 10));
+  }
+};
+
+class ConcaveSplitter {
+ public:
+  explicit ConcaveSplitter(const ConcaveSplitOptions& options) : options_(options) {}
+  /// Cuts regions in place (new parts are appended); `planes` are the regions' planes; returns the cuts made.
+  int split(const OrganizedCloud& cloud, const std::vector<Plane>& planes, Regions& regions) const;
+
+ private:
+  ConcaveSplitOptions options_;
+};
+
 /// Robust plane of a region: least squares, then refits without the outliers.
 struct PlaneFitOptions {
   int refits = 2;              ///< reweighting rounds
