@@ -98,19 +98,25 @@ double percentile(std::vector<double> values, double p) {
   return values[std::min(index, values.size() - 1)];
 }
 
+// The simulated gripper's suction cup. The daemon ranks faces for the cup it drives, so the
+// virtual cell tells the same diameter to the world's judge and to the pick ranking.
+constexpr double kCupDiameterMm = 30.0;
+
 std::string demo_config(const DemoOptions& options, int robot_port, int vacuum_port, const fs::path& work) {
   std::ostringstream yaml;
   yaml << "# Written by binpick-demo.\n"
        << "log: {level: info, sink: console}\n"
        << "robot: {listen_host: \"127.0.0.1\", listen_port: " << robot_port << ", allowed_clients: [\"127.0.0.1\"]}\n"
        << "sensors: {source: sim}\n"
-       << "perception: {profile: " << options.profile << "}\n"
+       << "perception: {profile: " << options.profile << ", ranking: {cup_diameter_m: " << kCupDiameterMm / 1000.0
+       << "}}\n"
        << "cell:\n  vacuum_host: \"127.0.0.1\"\n  vacuum_port: " << vacuum_port << "\n"
        << "  virtual_world_file: \"" << (work / "virtual_world.json").string() << "\"\n"
        << "  handoff: {directory: \"" << (work / "handoff").string() << "\"}\n"
        << "  barcode: {reader: image, rule: {accept: any}}\n"
        << "sim:\n  scene: {arrangement: " << options.arrangement << ", boxes: " << options.boxes
-       << ", seed: " << options.seed << ", surface: " << options.surface << "}\n";
+       << ", seed: " << options.seed << ", surface: " << options.surface << "}\n"
+       << "  judge: {cup_diameter_mm: " << kCupDiameterMm << "}\n";
   return yaml.str();
 }
 
