@@ -51,11 +51,17 @@ struct DemoOptions {
   std::string arrangement = "cluttered";
 };
 
-// A free TCP port on loopback (bound, read back, released).
-int free_port() {
+// `count` distinct free TCP ports on loopback: all bound at once, read back, released. Bound one
+// after the other, the kernel may hand the same port out twice (it did: robot and status page).
+std::vector<int> free_ports(int count) {
   asio::io_context io;
-  asio::ip::tcp::acceptor acceptor(io, {asio::ip::make_address("127.0.0.1"), 0});
-  return acceptor.local_endpoint().port();
+  std::vector<asio::ip::tcp::acceptor> held;
+  std::vector<int> ports;
+  for (int k = 0; k < count; ++k) {
+    held.emplace_back(io, asio::ip::tcp::endpoint{asio::ip::make_address("127.0.0.1"), 0});
+    ports.push_back(held.back().local_endpoint().port());
+  }
+  return ports;
 }
 
 std::optional<json> get_status(int port) {
@@ -219,9 +225,10 @@ BinResult run_bin(const DemoOptions& options, const fs::path& work) {
   BinResult result;
   const fs::path bin = fs::canonical("/proc/self/exe").parent_path();
   fs::create_directories(work);
-  const int robot_port = free_port();
-  const int vacuum_port = free_port();
-  const int http_port = free_port();
+  const std::vector<int> ports = free_ports(3);
+  const int robot_port = ports[0];
+  const int vacuum_port = ports[1];
+  const int http_port = ports[2];
   const fs::path config = work / "demo.yaml";
   std::ofstream(config) << demo_config(options, robot_port, vacuum_port, work);
 
