@@ -401,9 +401,9 @@ perception:
       # the face's plane counts as the face going on (m). [0.0005 to 0.1]
       inward_tolerance_m: 0.006
       # A depth point inside the snapped rectangle this far above the face's plane belongs to
-      # something lying on the face (a box whose own top the depth or the image lost, e.g. glossy):
-      # it is left out of the refit and counted in the face's raised share (m). About three times
-      # the ToF noise. [0.005 to 0.5]
+      # something lying on the face (a box whose own top the depth or the image lost, e.g. glossy),
+      # one this far below shows through a hole in it: both are left out of the refit and counted in
+      # the face's raised and sunken shares (m). About three times the ToF noise. [0.005 to 0.5]
       raised_height_m: 0.03
   # 3D localization of the paper profile (PCL chain, HDBSCAN, RANSAC, Mean Shift).
   paper:
@@ -512,6 +512,11 @@ perception:
     # (perception.fast.edge_fit.raised_height_m) carries something, even where no face was found for
     # it: covered (1 = off). ToF noise alone puts well under 1 % there. [0 to 1]
     max_raised_share: 0.08
+    # A face whose outline was found in the image and with at most this share of its depth points
+    # well below its plane is not refused as hollow where depth is missing under the cup: nothing
+    # deeper shows through, the depth was lost (a glossy face saturates the ToF at its centre). 0 =
+    # always refuse. [0 to 1]
+    max_sunken_share: 0.03
 
 # The pick / rescan loop, the barcode zone and the handoff log.
 cell:

@@ -479,26 +479,30 @@ EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv:
     y_lo = std::max(y_lo, 0);
     x_hi = std::min(x_hi, cloud.width - 1);
     y_hi = std::min(y_hi, cloud.height - 1);
+    // Points well above the face lie on something lying on it, points well below show through a
+    // hole in it: neither is the face. Both are counted.
     std::vector<WeightedPoint> inside;
+    int measured = 0, sunken = 0;
     for (int y = y_lo; y <= y_hi; ++y) {
       for (int x = x_lo; x <= x_hi; ++x) {
         const auto i = static_cast<std::size_t>(cloud.index(x, y));
         if (!cloud.valid(i)) continue;
         const Eigen::Vector3d p = cloud.points[i].cast<double>();
         const Eigen::Vector3d q = to_face * (p - mid_base);
-        if (std::abs(q.x()) >= gate_u || std::abs(q.y()) >= gate_v || std::abs(q.z()) >= 0.04) continue;
-        const double w = weighted ? std::max(1.0, static_cast<double>(amplitude.at<std::uint16_t>(y, x))) : 1.0;
-        inside.push_back({p, w});
+        if (std::abs(q.x()) >= gate_u || std::abs(q.y()) >= gate_v) continue;
+        ++measured;
+        if (q.z() > options_.raised_height_m) {
+          ++report.raised_points;
+        } else if (q.z() < -options_.raised_height_m) {
+          ++sunken;
+        } else {
+          const double w = weighted ? std::max(1.0, static_cast<double>(amplitude.at<std::uint16_t>(y, x))) : 1.0;
+          inside.push_back({p, w});
+        }
       }
     }
-    // Something lying on the face shows as points well above it; they are not the face.
-    const std::size_t measured = inside.size();
-    inside.erase(
-        std::remove_if(inside.begin(), inside.end(),
-                       [&](const WeightedPoint& q) { return normal.dot(q.p - centre) > options_.raised_height_m; }),
-        inside.end());
-    report.raised_points = static_cast<int>(measured - inside.size());
     face.raised_share = measured > 0 ? static_cast<double>(report.raised_points) / measured : 0.0;
+    face.sunken_share = measured > 0 ? static_cast<double>(sunken) / measured : 0.0;
     if (inside.size() >= 8) {
       WeightedPlane fit = robust_plane(inside, normal, options_.outlier_sigma, T_depth_base_);
       if (fit.plane.normal.dot(normal) < std::cos(20.0 * kDegToRad)) return report;  // not this face's plane

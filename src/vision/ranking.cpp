@@ -114,7 +114,10 @@ RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
         continue;
       }
     }
-    if (!cup_lands_on_surface(face)) {
+    // Without depth under the cup a face is a ring or an L, unless its outline came from the image
+    // and nothing deeper shows through it: then the depth was lost (glossy film saturates the ToF).
+    const bool depth_lost = face.rgb_outline && face.sunken_share <= options_.max_sunken_share;
+    if (!depth_lost && !cup_lands_on_surface(face)) {
       reject("hollow");
       continue;
     }

@@ -93,6 +93,19 @@ TEST(PickRanker, AFaceCarryingSomethingNoFaceWasFoundForIsCovered) {
   EXPECT_EQ(ranker.rank({clear}).candidates.size(), 1u);
 }
 
+TEST(PickRanker, AGlossyFaceWithoutDepthAtItsCentreIsNotARing) {
+  Face glossy = face(0.0, 0.0, 0.25, 0.2, 0.2);
+  std::erase_if(glossy.support, [](const Eigen::Vector3f& p) { return p.head<2>().norm() < 0.06f; });
+  glossy.rgb_outline = true;  // the image shows the face; the ToF saturated at its centre
+  const PickRanker ranker(RankingOptions{}, bin());
+  EXPECT_EQ(ranker.rank({glossy}).candidates.size(), 1u);
+  Face ring = glossy;
+  ring.sunken_share = 0.2;  // the floor seen through it: a real hole
+  const RankingSummary s = ranker.rank({ring});
+  EXPECT_TRUE(s.candidates.empty());
+  EXPECT_EQ(s.rejected.at("hollow"), 1);
+}
+
 TEST(DetectionJson, WritesTheSpecFieldsAndReadsThemBack) {
   DetectionResult result;
   BoxCandidate c;

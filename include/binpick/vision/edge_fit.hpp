@@ -39,7 +39,7 @@ struct EdgeFitOptions {
   double floor_parallel_chi2 = 25.0;  ///< a plane this consistent with the bin floor's normal takes it (0 = never)
   double inward_check_m = 0.007;      ///< a side moved further inside the depth rectangle must leave depth off the face
   double inward_tolerance_m = 0.006;  ///< depth behind such a side this near the face's plane is still the face
-  double raised_height_m = 0.030;     ///< a depth point this far above the face inside it lies on something on it
+  double raised_height_m = 0.030;     ///< depth this far above / below the face inside it is not the face
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -97,8 +97,9 @@ struct EdgeFitOptions {
             schema::range(0.0005, 0.1));
     v.field("raised_height_m", raised_height_m,
             "A depth point inside the snapped rectangle this far above the face's plane belongs to something lying "
-            "on the face (a box whose own top the depth or the image lost, e.g. glossy): it is left out of the "
-            "refit and counted in the face's raised share (m). About three times the ToF noise.",
+            "on the face (a box whose own top the depth or the image lost, e.g. glossy), one this far below shows "
+            "through a hole in it: both are left out of the refit and counted in the face's raised and sunken "
+            "shares (m). About three times the ToF noise.",
             schema::range(0.005, 0.5));
   }
 };

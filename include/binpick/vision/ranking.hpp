@@ -32,6 +32,7 @@ struct RankingOptions {
   int min_box_points = 30;             ///< fewer depth points make noise or a wall edge, not a box
   double max_higher_border = 0.25;     ///< a face with more of its outline against higher surfaces may be hidden
   double max_raised_share = 0.08;      ///< a face with more of its points well above it carries something
+  double max_sunken_share = 0.03;      ///< an image-outlined face with fewer points below it lost its depth, no hole
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -72,6 +73,11 @@ struct RankingOptions {
             "A face with more than this share of the depth points inside it well above its plane "
             "(perception.fast.edge_fit.raised_height_m) carries something, even where no face was found for it: "
             "covered (1 = off). ToF noise alone puts well under 1 % there.",
+            schema::range(0.0, 1.0));
+    v.field("max_sunken_share", max_sunken_share,
+            "A face whose outline was found in the image and with at most this share of its depth points well below "
+            "its plane is not refused as hollow where depth is missing under the cup: nothing deeper shows "
+            "through, the depth was lost (a glossy face saturates the ToF at its centre). 0 = always refuse.",
             schema::range(0.0, 1.0));
   }
 };
