@@ -502,7 +502,7 @@ EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv:
       }
     }
     face.raised_share = measured > 0 ? static_cast<double>(report.raised_points) / measured : 0.0;
-    face.sunken_share = measured > 0 ? static_cast<double>(sunken) / measured : 0.0;
+    if (measured > 0) face.sunken_share = static_cast<double>(sunken) / measured;
     if (inside.size() >= 8) {
       WeightedPlane fit = robust_plane(inside, normal, options_.outlier_sigma, T_depth_base_);
       if (fit.plane.normal.dot(normal) < std::cos(20.0 * kDegToRad)) return report;  // not this face's plane

@@ -116,7 +116,8 @@ RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
     }
     // Without depth under the cup a face is a ring or an L, unless its outline came from the image
     // and nothing deeper shows through it: then the depth was lost (glossy film saturates the ToF).
-    const bool depth_lost = face.rgb_outline && face.sunken_share <= options_.max_sunken_share;
+    const bool depth_lost =
+        face.rgb_outline && face.sunken_share.has_value() && *face.sunken_share <= options_.max_sunken_share;
     if (!depth_lost && !cup_lands_on_surface(face)) {
       reject("hollow");
       continue;

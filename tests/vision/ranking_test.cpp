@@ -97,6 +97,7 @@ TEST(PickRanker, AGlossyFaceWithoutDepthAtItsCentreIsNotARing) {
   Face glossy = face(0.0, 0.0, 0.25, 0.2, 0.2);
   std::erase_if(glossy.support, [](const Eigen::Vector3f& p) { return p.head<2>().norm() < 0.06f; });
   glossy.rgb_outline = true;  // the image shows the face; the ToF saturated at its centre
+  glossy.sunken_share = 0.0;  // and nothing deeper shows through it
   const PickRanker ranker(RankingOptions{}, bin());
   EXPECT_EQ(ranker.rank({glossy}).candidates.size(), 1u);
   Face ring = glossy;
@@ -104,6 +105,9 @@ TEST(PickRanker, AGlossyFaceWithoutDepthAtItsCentreIsNotARing) {
   const RankingSummary s = ranker.rank({ring});
   EXPECT_TRUE(s.candidates.empty());
   EXPECT_EQ(s.rejected.at("hollow"), 1);
+  Face unread = glossy;
+  unread.sunken_share.reset();  // the edge fit did not look: no benefit of the doubt
+  EXPECT_TRUE(ranker.rank({unread}).candidates.empty());
 }
 
 TEST(DetectionJson, WritesTheSpecFieldsAndReadsThemBack) {

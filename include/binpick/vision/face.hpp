@@ -1,6 +1,7 @@
 #pragma once
 // A box face found by either profile's localization, before ranking.
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -21,7 +22,7 @@ struct Face {
   bool rgb_outline = false;                   ///< centre and axis from the RGB outline (else from the depth points)
   double higher_border = 0.0;                 ///< share of the outline against a surface higher than the face
   double raised_share = 0.0;                  ///< share of the depth points inside it well above its plane
-  double sunken_share = 0.0;                  ///< share of them well below it (seen through a hole in it)
+  std::optional<double> sunken_share;         ///< share of them well below it (seen through a hole); unset: not read
   std::vector<Eigen::Vector3f> support;       ///< the plane's inlier points (base frame)
   std::vector<cv::Point2f> mask_rgb_polygon;  ///< outline in RGB pixels
 };
