@@ -46,6 +46,16 @@ void print(const std::string& label, const FrameEvaluation& e, const DetectionRe
   }
 }
 
+/// The fast profile without a segmenter on `scene`, judged against its truth (and printed).
+FrameEvaluation detect_and_judge(const Scene& scene, const PerceptionOptions& options) {
+  Pipeline pipeline(options, scene.calibration);
+  const DetectionResult result = pipeline.detect(scene.frames);
+  EXPECT_TRUE(result.ok()) << result.termination;
+  const FrameEvaluation e = evaluate_frame(result.candidates, scene.truth);
+  print(scene.name, e, result);
+  return e;
+}
+
 class FastProfileOnScenes : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(FastProfileOnScenes, FindsEveryFreeFaceAccurately) {
@@ -132,11 +142,7 @@ TEST(FastProfileDefault, KeepsTwoBoxesOfOneHeightApartWhenTheirGridBoxesOverlap)
   using testing::flat_box;
   const Scene scene = testing::render_scene("diagonal pair", {flat_box(1, -0.09, -0.06, 40.0, {0.20, 0.08, 0.10}),
                                                               flat_box(2, 0.09, 0.06, 40.0, {0.20, 0.08, 0.10})});
-  Pipeline pipeline(low_noise_options(), scene.calibration);
-  const DetectionResult result = pipeline.detect(scene.frames);
-  ASSERT_TRUE(result.ok()) << result.termination;
-  const FrameEvaluation e = evaluate_frame(result.candidates, scene.truth);
-  print("diagonal pair", e, result);
+  const FrameEvaluation e = detect_and_judge(scene, low_noise_options());
   EXPECT_EQ(e.true_positives, 2);
   EXPECT_EQ(e.false_positives, 0);
   for (const auto& m : e.matches) EXPECT_LE(m.centre_error_mm, 3.0) << "box " << m.box_id;
@@ -156,21 +162,13 @@ TEST(FastProfileDefault, CutsAPaddleOfTwoTouchingBoxesThroughItsConcaveCorners) 
   PerceptionOptions options = low_noise_options();
   options.fast.region_growing.max_plane_distance_m = 0.008;  // 3 mm apart: one region
   options.fast.seam_split.enabled = false;                   // the seam check is not what is tested
-  const auto found = [&](const PerceptionOptions& o) {
-    Pipeline pipeline(o, scene.calibration);
-    const DetectionResult result = pipeline.detect(scene.frames);
-    EXPECT_TRUE(result.ok()) << result.termination;
-    const FrameEvaluation e = evaluate_frame(result.candidates, scene.truth);
-    print("paddle", e, result);
-    return e;
-  };
-  const FrameEvaluation cut = found(options);
+  const FrameEvaluation cut = detect_and_judge(scene, options);
   EXPECT_EQ(cut.true_positives, 2);
   EXPECT_EQ(cut.false_positives, 0);
   for (const auto& m : cut.matches) EXPECT_LE(m.centre_error_mm, 3.0) << "box " << m.box_id;
   PerceptionOptions uncut = options;
   uncut.fast.concave_split.enabled = false;
-  EXPECT_LT(found(uncut).true_positives, 2);  // one region, one wrong face
+  EXPECT_LT(detect_and_judge(scene, uncut).true_positives, 2);  // one region, one wrong face
 }
 
 // A box lying on a larger one's corner leaves an L-shaped region of the lower
@@ -181,11 +179,7 @@ TEST(FastProfileDefault, DoesNotCutTheLShapeLeftAroundABoxLyingOnAnother) {
   testing::SceneBox top = flat_box(2, 0.04, 0.035, 0.0, {0.12, 0.09, 0.05}, 0.10);
   top.rests_on = {1};
   const Scene scene = testing::render_scene("box on a corner", {flat_box(1, 0.0, 0.0, 0.0, {0.20, 0.16, 0.10}), top});
-  Pipeline pipeline(low_noise_options(), scene.calibration);
-  const DetectionResult result = pipeline.detect(scene.frames);
-  ASSERT_TRUE(result.ok()) << result.termination;
-  const FrameEvaluation e = evaluate_frame(result.candidates, scene.truth);
-  print("box on a corner", e, result);
+  const FrameEvaluation e = detect_and_judge(scene, low_noise_options());
   EXPECT_EQ(e.true_positives, 1);
   EXPECT_EQ(e.false_positives, 0);
   EXPECT_TRUE(e.rank0_free);
