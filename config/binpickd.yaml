@@ -403,7 +403,7 @@ perception:
       # A depth point inside the snapped rectangle this far above the face's plane belongs to
       # something lying on the face (a box whose own top the depth or the image lost, e.g. glossy),
       # one this far below shows through a hole in it: both are left out of the refit and counted in
-      # the face's raised and sunken shares (m). About three times the ToF noise. [0.005 to 0.5]
+      # the face's raised and sunken shares (m). About three times the ToF noise. [0.015 to 0.5]
       raised_height_m: 0.03
   # 3D localization of the paper profile (PCL chain, HDBSCAN, RANSAC, Mean Shift).
   paper:

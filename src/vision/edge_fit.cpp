@@ -140,8 +140,10 @@ WeightedPlane robust_plane(std::vector<WeightedPoint>& points, const Eigen::Vect
       if (std::abs(fit.plane.distance(q.p)) <= limit) kept.push_back(q);
     }
     if (kept.size() == points.size() || kept.size() < 8) break;
+    WeightedPlane refit = weighted_plane(kept, up, T_depth_base);
+    if (refit.plane.inliers == 0) break;  // degenerate: the last good fit stands
     points = std::move(kept);
-    fit = weighted_plane(points, up, T_depth_base);
+    fit = refit;
   }
   return fit;
 }
@@ -501,11 +503,16 @@ EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv:
         }
       }
     }
-    face.raised_share = measured > 0 ? static_cast<double>(report.raised_points) / measured : 0.0;
-    if (measured > 0) face.sunken_share = static_cast<double>(sunken) / measured;
     if (inside.size() >= 8) {
       WeightedPlane fit = robust_plane(inside, normal, options_.outlier_sigma, T_depth_base_);
+      if (fit.plane.inliers == 0) return report;                                     // degenerate points
       if (fit.plane.normal.dot(normal) < std::cos(20.0 * kDegToRad)) return report;  // not this face's plane
+      // The shares speak for the face once its plane is accepted, and only from enough pixels.
+      constexpr int kMinMeasured = 20;
+      if (measured >= kMinMeasured) {
+        face.raised_share = static_cast<double>(report.raised_points) / measured;
+        face.sunken_share = static_cast<double>(sunken) / measured;
+      }
       if (options_.floor_parallel_chi2 > 0.0 && calibration_.bin) {
         // The floor normal's tilt from the fitted one, as slopes along e1, e2, against the fit's covariance.
         const Eigen::Vector3d floor_up = calibration_.bin->T_base_bin.linear().col(2);

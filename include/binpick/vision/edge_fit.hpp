@@ -100,7 +100,7 @@ struct EdgeFitOptions {
             "on the face (a box whose own top the depth or the image lost, e.g. glossy), one this far below shows "
             "through a hole in it: both are left out of the refit and counted in the face's raised and sunken "
             "shares (m). About three times the ToF noise.",
-            schema::range(0.005, 0.5));
+            schema::range(0.015, 0.5));
   }
 };
 
