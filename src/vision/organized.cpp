@@ -646,7 +646,8 @@ Cut cut_along(const cv::Mat& mask, const cv::Point2f& from, const cv::Point2f& t
     const int area = stats.at<int>(label, cv::CC_STAT_AREA);
     if (area >= min_part_pixels) by_area.emplace_back(area, label);
   }
-  if (by_area.size() < 2) return cut;
+  // Two parts exactly: a line that leaves a third sizeable piece has not cut one corner off.
+  if (by_area.size() != 2) return cut;
   std::sort(by_area.rbegin(), by_area.rend());
   cut.part_a = by_area[0].second;
   cut.part_b = by_area[1].second;
@@ -662,7 +663,7 @@ Cut cut_along(const cv::Mat& mask, const cv::Point2f& from, const cv::Point2f& t
 }  // namespace
 
 int ConcaveSplitter::split(const OrganizedCloud& cloud, const std::vector<Plane>& planes, Regions& regions) const {
-  if (!options_.enabled) return 0;
+  if (!options_.enabled || planes.size() != regions.pixels.size()) return 0;
   std::vector<Plane> plane_of = planes;
   std::vector<int> cuts_of(regions.pixels.size(), 0);
   int cuts = 0;

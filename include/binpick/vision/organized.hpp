@@ -235,8 +235,8 @@ class SegmentMerger {
 /// fills its minimum-area rectangle poorly is cut through its concave corners
 /// when the parts are rectangles. A concavity made by a higher box lying on
 /// the region (a covered face) or by depth lost on a glossy face is left
-/// alone: most of what the region misses of its convex hull must be measured,
-/// and at most a quarter of it higher than the region.
+/// alone: at least half of what the region misses of its convex hull must be
+/// measured, and at most a quarter of the measured part higher than the region.
 struct ConcaveSplitOptions {
   bool enabled = true;
   int min_region_pixels = 150;       ///< smaller regions are left as they are
