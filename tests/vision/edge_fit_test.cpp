@@ -227,8 +227,10 @@ TEST(EdgeFit, PointsOfSomethingLyingOnTheFaceAreCountedNotFitted) {
   EXPECT_NEAR(below.T_base_face.translation().z(), true_centre(scene.boxes[0]).z(), 0.002);
 
   Face top = rough_face(scene.boxes[1], {0.001, 0.001}, 0.002, 0.0);
-  fitter.fit(top, cloud, cv::Mat(), scene.frames.rgb.bgr);
+  ASSERT_GT(fitter.fit(top, cloud, cv::Mat(), scene.frames.rgb.bgr).plane_points, 20);  // read, not skipped
   EXPECT_EQ(top.raised_share, 0.0);
+  ASSERT_TRUE(top.sunken_share.has_value());
+  EXPECT_EQ(*top.sunken_share, 0.0);
 }
 
 TEST(EdgeFit, HigherSurfacesAroundAFaceAreMeasured) {
