@@ -166,6 +166,18 @@ bool EdgeFitter::to_pixel(const Eigen::Vector3d& p, cv::Point2d& uv) const {
   return true;
 }
 
+std::optional<std::size_t> EdgeFitter::depth_pixel(const OrganizedCloud& cloud, const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d q = T_depth_base_ * p;
+  if (q.z() <= 0.0) return std::nullopt;
+  const Eigen::Vector2d uv = calibration_.depth.project(q);
+  const int x = static_cast<int>(std::lround(uv.x()));
+  const int y = static_cast<int>(std::lround(uv.y()));
+  if (x < 0 || y < 0 || x >= cloud.width || y >= cloud.height) return std::nullopt;
+  const auto index = static_cast<std::size_t>(cloud.index(x, y));
+  if (!cloud.valid(index)) return std::nullopt;
+  return index;
+}
+
 double EdgeFitter::higher_border(const Face& face, const OrganizedCloud& cloud) const {
   const Eigen::Matrix3d axes = face.T_base_face.linear();
   const Eigen::Vector3d centre = face.T_base_face.translation();
@@ -185,16 +197,10 @@ double EdgeFitter::higher_border(const Face& face, const OrganizedCloud& cloud) 
         return;
       }
     }
-    const Eigen::Vector3d q = T_depth_base_ * p;
-    if (q.z() <= 0.0) return;
-    const Eigen::Vector2d uv = calibration_.depth.project(q);
-    const int x = static_cast<int>(std::lround(uv.x()));
-    const int y = static_cast<int>(std::lround(uv.y()));
-    if (x < 0 || y < 0 || x >= cloud.width || y >= cloud.height) return;
-    const auto index = static_cast<std::size_t>(cloud.index(x, y));
-    if (!cloud.valid(index)) return;
+    const std::optional<std::size_t> index = depth_pixel(cloud, p);
+    if (!index) return;
     ++seen;
-    if (axes.col(2).dot(cloud.points[index].cast<double>() - centre) > options_.border_height_m) ++higher;
+    if (axes.col(2).dot(cloud.points[*index].cast<double>() - centre) > options_.border_height_m) ++higher;
   };
   const int along_l = std::max(2, static_cast<int>(2.0 * half_l / kSpacing));
   const int along_w = std::max(2, static_cast<int>(2.0 * half_w / kSpacing));
@@ -234,17 +240,12 @@ bool EdgeFitter::face_goes_on(const OrganizedCloud& cloud, const Eigen::Vector3d
   // Depth pixels (6.5 mm at 1.2 m) sampled densely enough to meet each one in the strip once.
   constexpr double kSpacing = 0.002;
   constexpr double kClearOfEitherLine = 0.002;
-  std::vector<int> pixels;
+  std::vector<std::size_t> pixels;
   for (double u = half_m + shift_m + kClearOfEitherLine; u <= half_m - kClearOfEitherLine; u += kSpacing) {
     for (double t = -half_along_m; t <= half_along_m; t += kSpacing) {
-      const Eigen::Vector3d q = T_depth_base_ * (centre + outward * u + along * t);
-      if (q.z() <= 0.0) continue;
-      const Eigen::Vector2d uv = calibration_.depth.project(q);
-      const int x = static_cast<int>(std::lround(uv.x()));
-      const int y = static_cast<int>(std::lround(uv.y()));
-      if (x < 0 || y < 0 || x >= cloud.width || y >= cloud.height) continue;
-      const int index = cloud.index(x, y);
-      if (cloud.valid(static_cast<std::size_t>(index))) pixels.push_back(index);
+      if (const std::optional<std::size_t> index = depth_pixel(cloud, centre + outward * u + along * t)) {
+        pixels.push_back(*index);
+      }
     }
   }
   std::sort(pixels.begin(), pixels.end());
@@ -253,9 +254,7 @@ bool EdgeFitter::face_goes_on(const OrganizedCloud& cloud, const Eigen::Vector3d
   if (pixels.size() < kMinPixels) return false;  // too narrow a strip to say: the image decides
   std::vector<double> heights;
   heights.reserve(pixels.size());
-  for (const int index : pixels) {
-    heights.push_back(normal.dot(cloud.points[static_cast<std::size_t>(index)].cast<double>() - centre));
-  }
+  for (const std::size_t index : pixels) heights.push_back(normal.dot(cloud.points[index].cast<double>() - centre));
   const auto middle = heights.begin() + static_cast<long>(heights.size() / 2);
   std::nth_element(heights.begin(), middle, heights.end());
   return std::abs(*middle) <= options_.inward_tolerance_m;

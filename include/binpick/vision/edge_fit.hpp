@@ -10,6 +10,7 @@
 // depth points well inside the new rectangle (no mixed pixels), and the four
 // corners are back-projected onto that plane.
 
+#include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -135,6 +136,8 @@ class EdgeFitter {
   bool face_goes_on(const OrganizedCloud& cloud, const Eigen::Vector3d& centre, const Eigen::Vector3d& normal,
                     const Eigen::Vector3d& outward, const Eigen::Vector3d& along, double half_m, double half_along_m,
                     double shift_m) const;
+  /// The depth grid pixel a base-frame point falls on, when it is in the grid and measured.
+  std::optional<std::size_t> depth_pixel(const OrganizedCloud& cloud, const Eigen::Vector3d& p) const;
   /// Pixel of a base-frame point, false when behind the camera.
   bool to_pixel(const Eigen::Vector3d& p, cv::Point2d& uv) const;
 
