@@ -627,11 +627,11 @@ std::vector<cv::Point> largest_contour(const cv::Mat& mask) {
   return contours.empty() ? std::vector<cv::Point>{} : contours[best];
 }
 
-/// A cut of a region's mask along one line: the two largest parts and how well they fill their rectangles.
+/// A cut of a region's mask along one line into two parts: the smaller one's label and how well both fill their
+/// rectangles.
 struct Cut {
   cv::Mat labels;
-  int part_a = -1;  ///< larger part's label (keeps the region)
-  int part_b = -1;  ///< the new region's label
+  int part_b = -1;  ///< the smaller part's label (the new region); -1: no cut
   double fill = 0.0;
 };
 
@@ -649,7 +649,6 @@ Cut cut_along(const cv::Mat& mask, const cv::Point2f& from, const cv::Point2f& t
   // Two parts exactly: a line that leaves a third sizeable piece has not cut one corner off.
   if (by_area.size() != 2) return cut;
   std::sort(by_area.rbegin(), by_area.rend());
-  cut.part_a = by_area[0].second;
   cut.part_b = by_area[1].second;
   double weighted = 0.0;
   for (int k = 0; k < 2; ++k) {
@@ -672,8 +671,7 @@ int ConcaveSplitter::split(const OrganizedCloud& cloud, const std::vector<Plane>
   while (r < regions.pixels.size()) {
     const std::vector<int>& pixels = regions.pixels[r];
     const int n = static_cast<int>(pixels.size());
-    if (n < options_.min_region_pixels || n > options_.max_region_pixels || cuts_of[r] >= options_.max_cuts ||
-        r >= plane_of.size()) {
+    if (n < options_.min_region_pixels || n > options_.max_region_pixels || cuts_of[r] >= options_.max_cuts) {
       ++r;
       continue;
     }
