@@ -191,8 +191,11 @@ TEST_F(AravisCameraTest, KilledAndRestartedCameraDeliversAgainWithin3s) {
   // Every setting was re-applied: region, RGB8 and the software trigger.
   EXPECT_EQ(grab.frame.bgr.size(), cv::Size(320, 240));
   EXPECT_EQ(cv::norm(grab.frame.bgr, scene, cv::NORM_INF), 0.0);
-  const std::uint64_t served = fake_.frames_served();
+  // Still triggered, not free-running: once a grab that timed out during the reconnect has had its
+  // late frame served (under load it can come just after this grab), no more frames come.
   std::this_thread::sleep_for(200ms);
+  const std::uint64_t served = fake_.frames_served();
+  std::this_thread::sleep_for(300ms);
   EXPECT_EQ(fake_.frames_served(), served);
   EXPECT_GE(camera.stats().reconnects, 1u);
   EXPECT_EQ(camera.health(), SourceHealth::running);
