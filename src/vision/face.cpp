@@ -1,6 +1,8 @@
 #include "binpick/vision/face.hpp"
 
+#include <array>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
@@ -60,6 +62,51 @@ bool back_project_onto_plane(const CameraIntrinsics& rgb, const Transform& T_rgb
   return true;
 }
 
+namespace {
+
+/// The points that can be hull vertices (Akl-Toussaint): a point strictly
+/// inside the polygon of the eight extremes along x, y and the diagonals is
+/// not one. The floor region holds ~20k points and minAreaRect sorts them
+/// all; after this filter a few hundred remain and the hull is the same.
+std::vector<cv::Point2f> hull_candidates(const std::vector<cv::Point2f>& points) {
+  if (points.size() < 64) return points;
+  // Extremes in counter-clockwise order: +x, +x+y, +y, -x+y, -x, -x-y, -y, +x-y.
+  constexpr double kDirections[8][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+  std::array<cv::Point2f, 8> extreme;
+  for (int d = 0; d < 8; ++d) {
+    double best = -std::numeric_limits<double>::infinity();
+    for (const cv::Point2f& p : points) {
+      const double score = kDirections[d][0] * static_cast<double>(p.x) + kDirections[d][1] * static_cast<double>(p.y);
+      if (score > best) {
+        best = score;
+        extreme[static_cast<std::size_t>(d)] = p;
+      }
+    }
+  }
+  std::vector<cv::Point2f> polygon;
+  for (const cv::Point2f& p : extreme) {
+    if (polygon.empty() || (p != polygon.back() && p != polygon.front())) polygon.push_back(p);
+  }
+  if (polygon.size() < 3) return points;
+  const auto strictly_inside = [&](const cv::Point2f& p) {
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
+      const cv::Point2d a = polygon[i];
+      const cv::Point2d b = polygon[(i + 1) % polygon.size()];
+      const cv::Point2d q = p;
+      const double cross = (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x);
+      if (cross <= 0.0) return false;
+    }
+    return true;
+  };
+  std::vector<cv::Point2f> kept;
+  for (const cv::Point2f& p : points) {
+    if (!strictly_inside(p)) kept.push_back(p);
+  }
+  return kept;
+}
+
+}  // namespace
+
 void frame_from_outline(const std::vector<Eigen::Vector3d>& outline, const Plane& plane, double pad_m, Face& face) {
   // An in-plane basis: base x projected on the plane (or y when the plane faces sideways).
   const Eigen::Vector3d& n = plane.normal;
@@ -75,7 +122,7 @@ void frame_from_outline(const std::vector<Eigen::Vector3d>& outline, const Plane
     flat.emplace_back(static_cast<float>(d.dot(e1) * 1000.0), static_cast<float>(d.dot(e2) * 1000.0));
   }
   if (flat.size() < 3) return;
-  const cv::RotatedRect rect = cv::minAreaRect(flat);
+  const cv::RotatedRect rect = cv::minAreaRect(hull_candidates(flat));
   double length = static_cast<double>(rect.size.width) / 1000.0;
   double width = static_cast<double>(rect.size.height) / 1000.0;
   double angle = static_cast<double>(rect.angle) * 3.14159265358979323846 / 180.0;
