@@ -4,6 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "parallel.hpp"
+
 namespace binpick::vision {
 
 cv::Mat depth_to_metres(const cv::Mat& depth_counts, double depth_unit_m, const DepthRangeOptions& options) {
@@ -49,7 +51,7 @@ OrganizedCloud Fusion::fuse(const cv::Mat& depth_m, const cv::Mat& bgr, const cv
   const bool have_labels = have_rgb && labels.type() == CV_32SC1 && labels.size() == bgr.size();
   const Transform& T_rgb_depth = calibration_.T_rgb_depth;
   const Transform& T_base_depth = calibration_.T_base_depth;
-  for (int v = 0; v < cloud.height; ++v) {
+  detail::for_each_index(cloud.height, [&](int v) {
     const float* row = depth_m.ptr<float>(v);
     for (int u = 0; u < cloud.width; ++u) {
       const float z = row[u];
@@ -57,7 +59,6 @@ OrganizedCloud Fusion::fuse(const cv::Mat& depth_m, const cv::Mat& bgr, const cv
       const std::size_t i = static_cast<std::size_t>(v * cloud.width + u);
       const Eigen::Vector3d p_depth = rays_[i] * static_cast<double>(z);
       cloud.points[i] = (T_base_depth * p_depth).cast<float>();
-      ++cloud.valid_count;
       if (!have_rgb) continue;
       const Eigen::Vector3d p_rgb = T_rgb_depth * p_depth;
       if (p_rgb.z() <= 0.0) continue;
@@ -69,7 +70,8 @@ OrganizedCloud Fusion::fuse(const cv::Mat& depth_m, const cv::Mat& bgr, const cv
       cloud.colors[i] = bgr.at<cv::Vec3b>(pv, pu);
       if (have_labels) cloud.labels[i] = labels.at<int>(pv, pu);
     }
-  }
+  });
+  cloud.valid_count = cv::countNonZero(depth_m > 0.0f);
   return cloud;
 }
 

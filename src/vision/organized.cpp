@@ -6,6 +6,7 @@
 #include <deque>
 #include <limits>
 
+#include "parallel.hpp"
 #include <opencv2/imgproc.hpp>
 
 namespace binpick::vision {
@@ -70,9 +71,12 @@ std::vector<Eigen::Vector3f> OrganizedNormals::compute(const OrganizedCloud& clo
   const auto jump = static_cast<float>(options_.max_depth_jump_m);
   const int s = options_.step_px;
   std::vector<float> range(cloud.size(), 0.0f);
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (cloud.valid(i)) range[i] = (cloud.points[i] - eye).norm();
-  }
+  detail::for_each_index(cloud.height, [&](int v) {
+    for (int u = 0; u < cloud.width; ++u) {
+      const auto i = static_cast<std::size_t>(cloud.index(u, v));
+      if (cloud.valid(i)) range[i] = (cloud.points[i] - eye).norm();
+    }
+  });
   // Two points are continuous when their distances from the sensor agree.
   const auto continuous_at = [&](std::size_t a, std::size_t b) { return std::abs(range[a] - range[b]) < jump; };
   const auto difference = [&](int i, int forward, int backward, bool has_forward, bool has_backward,
@@ -93,7 +97,7 @@ std::vector<Eigen::Vector3f> OrganizedNormals::compute(const OrganizedCloud& clo
     }
     return true;
   };
-  for (int v = 0; v < cloud.height; ++v) {
+  detail::for_each_index(cloud.height, [&](int v) {
     for (int u = 0; u < cloud.width; ++u) {
       const int i = cloud.index(u, v);
       if (!cloud.valid(static_cast<std::size_t>(i))) continue;
@@ -108,10 +112,10 @@ std::vector<Eigen::Vector3f> OrganizedNormals::compute(const OrganizedCloud& clo
       if (n.dot(eye - cloud.points[static_cast<std::size_t>(i)]) < 0.0f) n = -n;
       raw[static_cast<std::size_t>(i)] = n;
     }
-  }
+  });
   if (!options_.smooth) return raw;
   std::vector<Eigen::Vector3f> smoothed(cloud.size(), Eigen::Vector3f(nan, nan, nan));
-  for (int v = 0; v < cloud.height; ++v) {
+  detail::for_each_index(cloud.height, [&](int v) {
     for (int u = 0; u < cloud.width; ++u) {
       const auto i = static_cast<std::size_t>(cloud.index(u, v));
       if (!finite(raw[i])) continue;
@@ -127,7 +131,7 @@ std::vector<Eigen::Vector3f> OrganizedNormals::compute(const OrganizedCloud& clo
       }
       smoothed[i] = sum.normalized();
     }
-  }
+  });
   return smoothed;
 }
 

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "lap_timer.hpp"
-#include <opencv2/core/utility.hpp>
+#include "parallel.hpp"
 
 #include "binpick/vision/edge_fit.hpp"
 #include "binpick/vision/organized.hpp"
@@ -36,19 +36,7 @@ cv::Rect bin_roi_in_rgb(const CellCalibration& calibration) {
   return clipped.area() > 0 ? clipped : whole;
 }
 
-namespace {
-
-/// Runs `job(i)` for i in [0, count) on OpenCV's worker threads. The per-face stages are
-/// independent and write only their own slot, so the result is the same as in order.
-template <class Job>
-void for_each_index(int count, const Job& job) {
-  if (count <= 0) return;
-  cv::parallel_for_(cv::Range(0, count), [&](const cv::Range& range) {
-    for (int i = range.start; i < range.end; ++i) job(i);
-  });
-}
-
-}  // namespace
+using detail::for_each_index;
 
 class Pipeline::Impl {
  public:
