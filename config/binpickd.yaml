@@ -320,6 +320,10 @@ perception:
       skip_border: true
       # Fewest points for a plane. [3 to 100000]
       min_points: 8
+      # Regions with more points than this (the bin floor; a 400 x 300 mm box top holds ~2800 at 1.2
+      # m) are fitted on an even subsample of about this many, which fixes the plane as well and
+      # keeps the floor from being the slowest fit. [100 to 1e+06]
+      max_points: 6000
     # Face centre and long side from the RGB outline.
     outline:
       # Take the face centre and long side from the RGB outline when it agrees.

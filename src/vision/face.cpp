@@ -73,13 +73,14 @@ std::vector<cv::Point2f> hull_candidates(const std::vector<cv::Point2f>& points)
   // Extremes in counter-clockwise order: +x, +x+y, +y, -x+y, -x, -x-y, -y, +x-y.
   constexpr double kDirections[8][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
   std::array<cv::Point2f, 8> extreme;
-  for (int d = 0; d < 8; ++d) {
-    double best = -std::numeric_limits<double>::infinity();
-    for (const cv::Point2f& p : points) {
+  std::array<double, 8> best;
+  best.fill(-std::numeric_limits<double>::infinity());
+  for (const cv::Point2f& p : points) {
+    for (std::size_t d = 0; d < 8; ++d) {
       const double score = kDirections[d][0] * static_cast<double>(p.x) + kDirections[d][1] * static_cast<double>(p.y);
-      if (score > best) {
-        best = score;
-        extreme[static_cast<std::size_t>(d)] = p;
+      if (score > best[d]) {
+        best[d] = score;
+        extreme[d] = p;
       }
     }
   }

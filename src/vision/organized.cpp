@@ -343,7 +343,9 @@ Plane PlaneFitter::fit(const OrganizedCloud& cloud, const Regions& regions, int 
     return u >= 0 && v >= 0 && u < cloud.width && v < cloud.height &&
            regions.id[static_cast<std::size_t>(cloud.index(u, v))] == region;
   };
-  for (const int i : pixels) {
+  const std::size_t stride = pixels.size() / static_cast<std::size_t>(options_.max_points) + 1;
+  for (std::size_t k = 0; k < pixels.size(); k += stride) {
+    const int i = pixels[k];
     const int u = i % cloud.width;
     const int v = i / cloud.width;
     if (options_.skip_border && !(inside(u + 1, v) && inside(u - 1, v) && inside(u, v + 1) && inside(u, v - 1))) {
@@ -353,7 +355,9 @@ Plane PlaneFitter::fit(const OrganizedCloud& cloud, const Regions& regions, int 
   }
   if (static_cast<int>(support.size()) < options_.min_points) {
     support.clear();
-    for (const int i : pixels) support.push_back(cloud.points[static_cast<std::size_t>(i)]);
+    for (std::size_t k = 0; k < pixels.size(); k += stride) {
+      support.push_back(cloud.points[static_cast<std::size_t>(pixels[k])]);
+    }
   }
   Plane plane = fit_plane(support, up);
   for (int round = 0; round < options_.refits; ++round) {

@@ -290,6 +290,7 @@ struct PlaneFitOptions {
   double outlier_sigma = 2.5;  ///< residuals beyond this many RMS are dropped
   bool skip_border = true;     ///< leave out the region's border pixels (ToF mixed pixels)
   int min_points = 8;
+  int max_points = 6000;  ///< larger regions (the bin floor) are fitted on an even subsample of about this many
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -297,13 +298,18 @@ struct PlaneFitOptions {
     v.field("outlier_sigma", outlier_sigma, "Residuals beyond this many RMS are outliers.", schema::range(1.0, 10.0));
     v.field("skip_border", skip_border, "Leave the region's border pixels out of the fit (ToF mixed pixels).");
     v.field("min_points", min_points, "Fewest points for a plane.", schema::range(3, 100000));
+    v.field("max_points", max_points,
+            "Regions with more points than this (the bin floor; a 400 x 300 mm box top holds ~2800 at 1.2 m) are "
+            "fitted on an even subsample of about this many, which fixes the plane as well and keeps the floor "
+            "from being the slowest fit.",
+            schema::range(100, 1000000));
   }
 };
 
 class PlaneFitter {
  public:
   explicit PlaneFitter(const PlaneFitOptions& options) : options_(options) {}
-  /// The plane of a region; `support` receives the inlier points.
+  /// The plane of a region; `support` receives the inlier points (of the subsample, for the largest regions).
   Plane fit(const OrganizedCloud& cloud, const Regions& regions, int region, const Eigen::Vector3d& up,
             std::vector<Eigen::Vector3f>& support) const;
 
