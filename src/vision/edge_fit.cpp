@@ -344,6 +344,26 @@ EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv:
       }
       return sum / (cap * usable);
     };
+    // line_score for every start i0 of one slope at once: each sample line's row is added
+    // shifted (contiguous, in the same order per start as line_score adds it).
+    std::vector<double> row_sum(static_cast<std::size_t>(span));
+    std::vector<int> row_clear(static_cast<std::size_t>(span));
+    const auto score_all_starts = [&] {
+      std::fill(row_sum.begin(), row_sum.end(), 0.0);
+      std::fill(row_clear.begin(), row_clear.end(), 0);
+      for (std::size_t k = 0; k < used_lines.size(); ++k) {
+        const int shift = shift_of_line[k];
+        const float* row = strength.data() + static_cast<std::size_t>(used_lines[k] * span);
+        // i = i0 + shift must lie in [0, span).
+        const int first = std::max(0, -shift);
+        const int last = std::min(span, span - shift);
+        for (int i0 = first; i0 < last; ++i0) {
+          const auto value = static_cast<double>(row[i0 + shift]);
+          row_sum[static_cast<std::size_t>(i0)] += value;
+          row_clear[static_cast<std::size_t>(i0)] += value >= 0.5 * cap ? 1 : 0;
+        }
+      }
+    };
     // The straight line (shift, slope) of best score starting at sample `first_i0` to `last_i0`.
     const auto strongest_line = [&](int first_i0, int last_i0, SideLine& line, int& line_i0) {
       double best_score = -1e9;
@@ -351,9 +371,10 @@ EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv:
       for (int s = -slopes; s <= slopes; ++s) {
         const double slope = s * slope_step;
         offsets_for(slope);
+        score_all_starts();
         for (int i0 = std::max(0, first_i0); i0 <= std::min(last_i0, span - 1); ++i0) {
-          int clear = 0;
-          const double strength_share = line_score(i0, clear);
+          const int clear = row_clear[static_cast<std::size_t>(i0)];
+          const double strength_share = row_sum[static_cast<std::size_t>(i0)] / (cap * usable);
           const double score =
               strength_share - options_.distance_weight * 0.01 * std::abs((i0 - reach) * step * 1000.0);
           if (score > best_score) {
