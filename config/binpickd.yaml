@@ -336,6 +336,10 @@ perception:
       # of the depth outline: the ramp of mixed pixels down a box side widens it and shifts its
       # centre (0 = keep all). [0 to 20]
       max_residual_rms: 3
+      # Regions of more pixels than this (the bin floor; a 400 x 300 mm box top holds ~2800 at 1.2
+      # m) are outlined from their border pixels only: an inner pixel lies inside them, and the
+      # floor's 30k pixels made it the stage's slowest face. [100 to 1e+06]
+      border_only_above_px: 6000
     # Faces cut along RGB seams (boxes of equal height side by side).
     seam_split:
       # Cut depth faces along RGB seams (boxes of equal height side by side).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <limits>
 
@@ -400,19 +401,42 @@ std::vector<cv::Point2f> FaceOutliner::rectangle_in_rgb(const Face& face) const 
   return project({c + ax + ay, c - ax + ay, c - ax - ay, c + ax - ay});
 }
 
+namespace {
+
+/// The pixels of `region` with a 4-neighbour outside it (or on the grid's edge).
+std::vector<int> border_pixels(int width, int height, const std::vector<int>& region) {
+  std::vector<std::uint8_t> member(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0);
+  for (const int i : region) member[static_cast<std::size_t>(i)] = 1;
+  const auto in = [&](int u, int v) {
+    return u >= 0 && v >= 0 && u < width && v < height && member[static_cast<std::size_t>(v * width + u)] != 0;
+  };
+  std::vector<int> border;
+  for (const int i : region) {
+    const int u = i % width;
+    const int v = i / width;
+    if (!(in(u + 1, v) && in(u - 1, v) && in(u, v + 1) && in(u, v - 1))) border.push_back(i);
+  }
+  return border;
+}
+
+}  // namespace
+
 Face FaceOutliner::outline(const OrganizedCloud& cloud, const std::vector<int>& region, const Plane& plane,
                            const SegmentationResult& segmentation) const {
   Face face;
   face.rms_m = plane.rms_m;
-  // Depth outline: every region pixel projected onto the plane; a sampled
-  // outline misses half a pixel footprint on each side.
+  // Depth outline: every region pixel (of the largest, its border) projected onto
+  // the plane; a sampled outline misses half a pixel footprint on each side.
   std::vector<Eigen::Vector3d> on_plane;
   on_plane.reserve(region.size());
   // Pixels of the edge ramp (mixed pixels sliding down the box side) lie well
   // off the plane and would widen the outline and shift its centre.
   const double max_residual = options_.max_residual_rms > 0.0 ? std::max(options_.max_residual_rms * plane.rms_m, 0.003)
                                                               : std::numeric_limits<double>::infinity();
-  for (const int i : region) {
+  const std::vector<int> border = static_cast<int>(region.size()) > options_.border_only_above_px
+                                      ? border_pixels(cloud.width, cloud.height, region)
+                                      : std::vector<int>{};
+  for (const int i : border.empty() ? region : border) {
     const Eigen::Vector3d p = cloud.points[static_cast<std::size_t>(i)].cast<double>();
     if (std::abs(plane.distance(p)) <= max_residual) on_plane.push_back(p - plane.normal * plane.distance(p));
   }

@@ -113,5 +113,27 @@ TEST(PlaneFitter, ARegionWithinMaxPointsUsesEveryInteriorPoint) {
   EXPECT_EQ(support.size(), static_cast<std::size_t>(38 * 28));  // the border ring is left out
 }
 
+TEST(FaceOutliner, ARegionLargerThanTheLimitIsOutlinedFromItsBorderAlike) {
+  std::mt19937 rng(5);
+  const TiltedGrid floor(200, 160, rng);  // 32000 pixels
+  CellCalibration calibration;
+  calibration.depth = {200, 160, 180.0, 180.0, 100.0, 80.0, {}};
+  calibration.T_base_depth.translation() = Eigen::Vector3d(0.6, 0.48, 1.4);
+  std::vector<Eigen::Vector3f> support;
+  const Plane plane =
+      PlaneFitter(PlaneFitOptions{}).fit(floor.cloud, floor.regions, 0, Eigen::Vector3d::UnitZ(), support);
+  OutlineOptions every_pixel;
+  every_pixel.use_rgb = false;
+  every_pixel.border_only_above_px = 1000000;
+  OutlineOptions border_only = every_pixel;
+  border_only.border_only_above_px = 6000;
+  const Face all = FaceOutliner(every_pixel, calibration).outline(floor.cloud, floor.regions.pixels[0], plane, {});
+  const Face border = FaceOutliner(border_only, calibration).outline(floor.cloud, floor.regions.pixels[0], plane, {});
+  EXPECT_NEAR(all.length_m, 1.194 / std::cos(5.0 * 3.14159265358979323846 / 180.0), 0.01);
+  EXPECT_NEAR(border.length_m, all.length_m, 0.002);
+  EXPECT_NEAR(border.width_m, all.width_m, 0.002);
+  EXPECT_LT((border.T_base_face.translation() - all.T_base_face.translation()).norm(), 0.002);
+}
+
 }  // namespace
 }  // namespace binpick::vision

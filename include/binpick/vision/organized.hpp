@@ -323,6 +323,7 @@ struct OutlineOptions {
   double min_label_share = 0.5;        ///< share of the region's labelled pixels that must carry the segment
   double max_size_mismatch_m = 0.025;  ///< RGB and depth outlines must agree on length and width within this
   double max_residual_rms = 3.0;       ///< region pixels farther from the plane than this many RMS are not outline
+  int border_only_above_px = 6000;     ///< larger regions (the bin floor) are outlined from their border pixels
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -335,6 +336,11 @@ struct OutlineOptions {
             "Region pixels farther from the plane than this many plane RMS (at least 3 mm) are left out of the depth "
             "outline: the ramp of mixed pixels down a box side widens it and shifts its centre (0 = keep all).",
             schema::range(0.0, 20.0));
+    v.field("border_only_above_px", border_only_above_px,
+            "Regions of more pixels than this (the bin floor; a 400 x 300 mm box top holds ~2800 at 1.2 m) are "
+            "outlined from their border pixels only: an inner pixel lies inside them, and the floor's 30k pixels "
+            "made it the stage's slowest face.",
+            schema::range(100, 1000000));
   }
 };
 
