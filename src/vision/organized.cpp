@@ -538,6 +538,22 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
   const double max_slope = std::tan(options_.max_slope_deg * kDegToRad);
   const double slope_step = 0.5 * kStep / (0.8 * across);  // half a sample across the whole span
   const int slope_count = static_cast<int>(std::floor(max_slope / slope_step));
+  // The valley at each sample of each line, once for all slopes: how much darker than the
+  // darker side the darkest of the three centre samples is (so a seam between samples is not
+  // missed); -inf where it is shallower than min_valley or a sample is off the image.
+  const double not_a_valley = -std::numeric_limits<double>::infinity();
+  std::vector<double> valleys(profile.size(), not_a_valley);
+  for (int line = 0; line < kLines; ++line) {
+    const double* row = &profile[static_cast<std::size_t>(line * steps)];
+    for (int at = offset; at + offset < steps; ++at) {
+      const double centre = std::min({row[at - 1], row[at], row[at + 1]});
+      const double left = row[at - offset];
+      const double right = row[at + offset];
+      if (centre < 0.0 || left < 0.0 || right < 0.0) continue;
+      const double valley = std::min(left, right) - centre;
+      if (valley >= options_.min_valley) valleys[static_cast<std::size_t>(line * steps + at)] = valley;
+    }
+  }
   bool found = false;
   strength = 0.0;
   std::array<int, kLines> shift{};
@@ -552,14 +568,8 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
       for (int line = 0; line < kLines; ++line) {
         const int at = k + shift[static_cast<std::size_t>(line)];
         if (at - offset < 0 || at + offset >= steps) continue;
-        const double* row = &profile[static_cast<std::size_t>(line * steps)];
-        // The darkest of the three centre samples, so a seam between samples is not missed.
-        const double centre = std::min({row[at - 1], row[at], row[at + 1]});
-        const double left = row[at - offset];
-        const double right = row[at + offset];
-        if (centre < 0.0 || left < 0.0 || right < 0.0) continue;
-        const double valley = std::min(left, right) - centre;
-        if (valley >= options_.min_valley) {
+        const double valley = valleys[static_cast<std::size_t>(line * steps + at)];
+        if (valley != not_a_valley) {
           ++seen;
           depth_sum += valley;
         }
