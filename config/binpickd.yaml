@@ -132,6 +132,11 @@ sensors:
     max_skew_ms: 40
     # Captures tried before a capture reports stale. [1 to 10]
     attempts: 3
+    # Depth frames averaged into each capture: the paired one and the next ones (the ToF range noise
+    # is temporal: 4 frames halve it, and a pixel lost in one frame is read from the others; each
+    # frame adds one ToF frame period to the capture). Live, emulated and sim sources; a replay
+    # plays what was recorded. 1 = no averaging. [1 to 16]
+    depth_frames: 4
   # The emulated devices behind source emulated.
   emulated:
     # Recording whose frames the emulated devices serve (its calibration is used); empty = a

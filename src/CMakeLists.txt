@@ -2,6 +2,7 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/
 
 binpick_add_library(binpick_core
   SOURCES core/transform.cpp core/types.cpp core/frame_source.cpp core/durable_file.cpp core/schema.cpp core/logging.cpp
+    core/depth_average.cpp
   PUBLIC_DEPS Eigen3::Eigen opencv_core spdlog::spdlog
   PRIVATE_DEPS PkgConfig::SYSTEMD)
 

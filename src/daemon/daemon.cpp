@@ -47,12 +47,16 @@ std::unique_ptr<FrameSource> make_source(const config::Config& config) {
   if (source == "replay") return sensors::make_replay_source(config.sensors);
   if (source == "sim") {
     const std::string& state = config.cell.virtual_world_file;
+    std::unique_ptr<sim::SimulatedFrameSource> simulated;
     if (!state.empty() && std::filesystem::exists(state)) {
       spdlog::info("virtual cell: the bin as {} left it", state);
-      return std::make_unique<sim::SimulatedFrameSource>(
+      simulated = std::make_unique<sim::SimulatedFrameSource>(
           std::make_shared<sim::World>(config.sim, sim::load_world_boxes(state)));
+    } else {
+      simulated = std::make_unique<sim::SimulatedFrameSource>(config.sim);
     }
-    return std::make_unique<sim::SimulatedFrameSource>(config.sim);
+    simulated->set_depth_frames(config.sensors.pairing.depth_frames);
+    return simulated;
   }
   if (source == "emulated") return sensors::emulation::make_emulated_source(config.sensors);
   return sensors::make_live_source(config.sensors);

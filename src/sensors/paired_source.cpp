@@ -5,6 +5,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "binpick/core/depth_average.hpp"
 #include "binpick/core/schema.hpp"
 
 namespace binpick::sensors {
@@ -51,6 +52,26 @@ void PairedFrameSource::start() {
   depth_->start();
 }
 
+DepthFrame PairedFrameSource::average_with_next(DepthFrame paired, std::chrono::steady_clock::time_point deadline) {
+  std::vector<DepthFrame> frames;
+  frames.push_back(std::move(paired));
+  while (static_cast<int>(frames.size()) < options_.depth_frames) {
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) break;
+    DepthGrab next = depth_->grab(left);
+    if (!next.ok()) {
+      // The pair stands: fewer frames only means more noise.
+      spdlog::debug("paired capture: depth frame {} of {} for the average: {}", frames.size() + 1,
+                    options_.depth_frames, next.message);
+      break;
+    }
+    frames.push_back(std::move(next.frame));
+  }
+  stats_.depth_frames_averaged += frames.size();
+  return average_depth_frames(frames);
+}
+
 CaptureResult PairedFrameSource::capture(std::chrono::milliseconds timeout) {
   ++stats_.captures;
   CaptureResult result;
@@ -95,6 +116,7 @@ CaptureResult PairedFrameSource::capture(std::chrono::milliseconds timeout) {
       spdlog::debug("paired capture: {}; retrying", result.message);
       continue;
     }
+    if (options_.depth_frames > 1) frames.depth = average_with_next(std::move(frames.depth), deadline);
     char name[16];
     std::snprintf(name, sizeof name, "%06llu", static_cast<unsigned long long>(counter_++));
     frames.name = name;

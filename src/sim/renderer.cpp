@@ -583,6 +583,18 @@ FrameSet SceneRenderer::render(const std::vector<Box>& boxes, int frame_index, s
   return frames;
 }
 
+DepthFrame SceneRenderer::measure_depth(const std::vector<Box>& boxes, int frame_index, int repeat,
+                                        std::uint64_t stamp_ns) {
+  const std::uint64_t seed =
+      mix(static_cast<std::uint64_t>(options_.scene.seed), static_cast<std::uint64_t>(frame_index));
+  DepthFrame frame;
+  measure_tof(objects(boxes), tof_view_, mix(seed ^ 0x5A5A5A5AULL, static_cast<std::uint64_t>(repeat)), frame.depth,
+              frame.amplitude);
+  frame.stamp_ns = stamp_ns;
+  frame.depth_unit_m = 0.001;
+  return frame;
+}
+
 std::map<int, double> SceneRenderer::visible_top_fractions(const std::vector<Box>& boxes) {
   const std::vector<RenderObject> all = objects(boxes);
   const View& view = tof_view_;

@@ -54,6 +54,8 @@ class SceneRenderer {
   SceneRenderer(const SimOptions& options, const BinGeometry& bin, const CellCalibration& calibration);
 
   FrameSet render(const std::vector<Box>& boxes, int frame_index, std::uint64_t stamp_ns);
+  /// One more ToF frame of the same scene, with noise of its own (repeat >= 1; repeat 0 is render()'s).
+  DepthFrame measure_depth(const std::vector<Box>& boxes, int frame_index, int repeat, std::uint64_t stamp_ns);
   /// Visible share of each item's top face as the ToF sensor sees it.
   std::map<int, double> visible_top_fractions(const std::vector<Box>& boxes);
   /// The scanner camera's view of a box's barcode side (grey); empty without a barcode.

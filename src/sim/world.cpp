@@ -193,6 +193,10 @@ FrameSet World::render(int frame_index, std::uint64_t stamp_ns) const {
   return frames;
 }
 
+DepthFrame World::render_depth(int frame_index, int repeat, std::uint64_t stamp_ns) const {
+  return renderer().measure_depth(boxes_, frame_index, repeat, stamp_ns);
+}
+
 recording::FrameTruth World::truth() const {
   const std::map<int, double> visible = renderer().visible_top_fractions(boxes_);
   recording::FrameTruth truth;

@@ -110,6 +110,38 @@ TEST(FrameSource, FollowsTheLifecycle) {
   EXPECT_EQ(source.capture(std::chrono::milliseconds(100)).status, CaptureStatus::failed);
 }
 
+// The spread of the depth around its patch mean, over a 9 x 9 patch of bare floor, in mm.
+double floor_noise_mm(const FrameSet& frames) {
+  const cv::Mat patch = frames.depth.depth(cv::Rect(150, 30, 9, 9));
+  cv::Mat as_double;
+  patch.convertTo(as_double, CV_64F);
+  cv::Scalar mean, sigma;
+  cv::meanStdDev(as_double, mean, sigma, patch > 0);
+  return sigma[0];
+}
+
+TEST(FrameSource, AveragingDepthFramesLowersTheNoise) {
+  SimOptions options = scene("single", 1, 1);
+  options.rig.rgb_width = 640;  // the colour image plays no part here
+  options.rig.rgb_height = 480;
+  double single = 0.0, averaged = 0.0;
+  for (const int frames : {1, 4}) {
+    SimulatedFrameSource source(options);
+    source.set_depth_frames(frames);
+    source.configure();
+    source.start();
+    double sum = 0.0;
+    for (int capture = 0; capture < 4; ++capture) {
+      const CaptureResult result = source.capture(std::chrono::milliseconds(1000));
+      ASSERT_TRUE(result.ok()) << result.message;
+      sum += floor_noise_mm(result.frames);
+    }
+    (frames == 1 ? single : averaged) = sum / 4.0;
+  }
+  EXPECT_GT(single, 8.0);  // ~1 % of 1.2 m
+  EXPECT_LT(averaged, 0.65 * single);
+}
+
 TEST(FrameSource, AnImpossibleSceneFailsAtConfigure) {
   SimOptions options = scene("single", 1, 1);
   options.scene.min_box_mm = {900.0, 800.0, 20.0};

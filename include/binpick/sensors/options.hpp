@@ -123,6 +123,7 @@ struct TofOptions {
 struct PairingOptions {
   double max_skew_ms = 40.0;  ///< larger |t_rgb - t_depth| is stale and never paired
   int attempts = 3;           ///< captures tried before a capture reports stale
+  int depth_frames = 4;       ///< consecutive depth frames averaged into the capture's one
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -131,6 +132,12 @@ struct PairingOptions {
             "further apart is stale and is never used.",
             schema::range(0.1, 1000.0));
     v.field("attempts", attempts, "Captures tried before a capture reports stale.", schema::range(1, 10));
+    v.field("depth_frames", depth_frames,
+            "Depth frames averaged into each capture: the paired one and the next ones (the ToF range noise is "
+            "temporal: 4 frames halve it, and a pixel lost in one frame is read from the others; each frame adds "
+            "one ToF frame period to the capture). Live, emulated and sim sources; a replay plays what was "
+            "recorded. 1 = no averaging.",
+            schema::range(1, 16));
   }
 };
 

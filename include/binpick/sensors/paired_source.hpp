@@ -17,6 +17,7 @@ struct PairingStats {
   std::uint64_t paired = 0;    ///< pairs returned
   std::uint64_t stale = 0;     ///< pairs refused for their skew
   std::uint64_t failed = 0;    ///< captures that returned no pair
+  std::uint64_t depth_frames_averaged = 0;  ///< depth frames that went into the pairs' averages
   double last_skew_ms = 0.0;   ///< of the last pair returned
   double max_skew_seen_ms = 0.0;
 };
@@ -41,6 +42,9 @@ class PairedFrameSource : public FrameSource {
   DepthCamera& depth() { return *depth_; }
 
  private:
+  /// The paired depth frame averaged with the next ones (pairing.depth_frames in all, fewer at the deadline).
+  DepthFrame average_with_next(DepthFrame paired, std::chrono::steady_clock::time_point deadline);
+
   std::unique_ptr<RgbCamera> rgb_;
   std::unique_ptr<DepthCamera> depth_;
   CellCalibration calibration_;

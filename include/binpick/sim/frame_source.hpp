@@ -25,6 +25,10 @@ class SimulatedFrameSource : public FrameSource {
   SourceHealth health() const override { return health_; }
   const CellCalibration& calibration() const override;
 
+  /// Each capture averages this many ToF frames of the world (sensors.pairing.depth_frames), as the live
+  /// source does; 1 (the default) renders one.
+  void set_depth_frames(int count) { depth_frames_ = count < 1 ? 1 : count; }
+
   /// The world the frames show; valid after configure().
   std::shared_ptr<World> world() const { return world_; }
   /// Serialises access to the world between captures and picks.
@@ -36,6 +40,7 @@ class SimulatedFrameSource : public FrameSource {
   std::mutex mutex_;
   SourceHealth health_ = SourceHealth::unconfigured;
   int frame_index_ = 0;
+  int depth_frames_ = 1;
 };
 
 }  // namespace binpick::sim

@@ -104,6 +104,8 @@ class World {
 
   /// Renders the RGB and ToF frames; the noise follows from the seed and frame_index.
   FrameSet render(int frame_index = 0, std::uint64_t stamp_ns = 0) const;
+  /// Another ToF frame of the same state as render(frame_index), with noise of its own (repeat >= 1).
+  DepthFrame render_depth(int frame_index, int repeat, std::uint64_t stamp_ns = 0) const;
   /// Ground truth of the current state, with the visible share of each top face.
   recording::FrameTruth truth() const;
 
