@@ -3,8 +3,6 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "binpick/core/depth_average.hpp"
-
 namespace binpick::sim {
 
 SimulatedFrameSource::SimulatedFrameSource(SimOptions options) : options_(std::move(options)) {}
@@ -40,14 +38,7 @@ CaptureResult SimulatedFrameSource::capture(std::chrono::milliseconds) {
   const auto stamp = static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(now).count());
   std::lock_guard<std::mutex> lock(mutex_);
   try {
-    result.frames = world_->render(frame_index_, stamp);  // named by its index
-    if (depth_frames_ > 1) {
-      std::vector<DepthFrame> depths{result.frames.depth};
-      for (int repeat = 1; repeat < depth_frames_; ++repeat) {
-        depths.push_back(world_->render_depth(frame_index_, repeat, result.frames.depth.stamp_ns));
-      }
-      result.frames.depth = average_depth_frames(depths);
-    }
+    result.frames = world_->render(frame_index_, stamp, depth_frames_);  // named by its index
     ++frame_index_;
     result.status = CaptureStatus::ok;
   } catch (const std::exception& e) {

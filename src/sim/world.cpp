@@ -9,6 +9,8 @@
 #include "renderer.hpp"
 #include "scene.hpp"
 
+#include "binpick/core/depth_average.hpp"
+
 namespace binpick::sim {
 
 const char* to_string(Surface surface) {
@@ -187,14 +189,17 @@ SceneRenderer& World::renderer() const {
   return *renderer_;
 }
 
-FrameSet World::render(int frame_index, std::uint64_t stamp_ns) const {
+FrameSet World::render(int frame_index, std::uint64_t stamp_ns, int depth_frames) const {
   FrameSet frames = renderer().render(boxes_, frame_index, stamp_ns);
   frames.name = std::to_string(frame_index);
+  if (depth_frames > 1) {
+    std::vector<DepthFrame> depths{frames.depth};
+    for (int repeat = 1; repeat < depth_frames; ++repeat) {
+      depths.push_back(renderer().measure_depth(boxes_, frame_index, repeat, frames.depth.stamp_ns));
+    }
+    frames.depth = average_depth_frames(depths);
+  }
   return frames;
-}
-
-DepthFrame World::render_depth(int frame_index, int repeat, std::uint64_t stamp_ns) const {
-  return renderer().measure_depth(boxes_, frame_index, repeat, stamp_ns);
 }
 
 recording::FrameTruth World::truth() const {

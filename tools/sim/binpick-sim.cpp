@@ -91,6 +91,7 @@ int main(int argc, char** argv) {
     ("boxes", po::value<int>(), "number of boxes (sim.scene.boxes)")
     ("seed", po::value<int>(), "seed of scene and noise (sim.scene.seed)")
     ("frames", po::value<int>()->default_value(0), "frames to write (default 1); with --sequence the most frames (default: until the bin is empty)")
+    ("depth-frames", po::value<int>()->default_value(1), "ToF frames averaged into each frame's depth, as a capture with sensors.pairing.depth_frames takes it (1..16)")
     ("out,o", po::value<std::string>(), "recording folder to create")
     ("surface", po::value<std::string>(), "none, minimal, high, glossy or mixed (sim.scene.surface)")
     ("no-barcodes", "print no barcodes")
@@ -163,6 +164,8 @@ int main(int argc, char** argv) {
     int frames = vm["frames"].as<int>();
     if (frames < 0) throw std::invalid_argument("--frames must not be negative");
     if (!sequence && frames == 0) frames = 1;
+    const int depth_frames = vm["depth-frames"].as<int>();
+    if (depth_frames < 1 || depth_frames > 16) throw std::invalid_argument("--depth-frames must be 1 to 16");
 
     sim::World world =
         vm.count("world") ? sim::World(sim, sim::load_world_boxes(vm["world"].as<std::string>())) : sim::World(sim);
@@ -180,7 +183,7 @@ int main(int argc, char** argv) {
                                          (start + std::chrono::milliseconds(1500 * frame)).time_since_epoch())
                                          .count());
       recording::RecordedFrame record;
-      record.frames = world.render(frame, stamp);
+      record.frames = world.render(frame, stamp, depth_frames);
       record.truth = world.truth();
       record.notes["scene"] = sim.scene.arrangement;
       record.notes["seed"] = std::to_string(sim.scene.seed);
@@ -211,7 +214,7 @@ int main(int argc, char** argv) {
       if (world.item_count() == 0) {
         // The empty bin is the last frame.
         recording::RecordedFrame empty;
-        empty.frames = world.render(frame + 1, stamp + 1'500'000'000ULL);
+        empty.frames = world.render(frame + 1, stamp + 1'500'000'000ULL, depth_frames);
         empty.truth = world.truth();
         empty.notes["scene"] = sim.scene.arrangement;
         writer.write_frame(empty);

@@ -102,10 +102,10 @@ class World {
   /// The calibration the frames were rendered with.
   const CellCalibration& true_calibration() const { return true_calibration_; }
 
-  /// Renders the RGB and ToF frames; the noise follows from the seed and frame_index.
-  FrameSet render(int frame_index = 0, std::uint64_t stamp_ns = 0) const;
-  /// Another ToF frame of the same state as render(frame_index), with noise of its own (repeat >= 1).
-  DepthFrame render_depth(int frame_index, int repeat, std::uint64_t stamp_ns = 0) const;
+  /// Renders the RGB and ToF frames; the noise follows from the seed and frame_index. With
+  /// depth_frames > 1 the depth is the average of that many ToF frames, each with noise of its
+  /// own, as a capture with sensors.pairing.depth_frames takes it.
+  FrameSet render(int frame_index = 0, std::uint64_t stamp_ns = 0, int depth_frames = 1) const;
   /// Ground truth of the current state, with the visible share of each top face.
   recording::FrameTruth truth() const;
 
