@@ -86,6 +86,7 @@ void CellController::session_started(std::uint32_t session_id, const std::string
   last_destination_.reset();
   apply(PickEvent::session_started);
   ++generation_;
+  unconfirmed_ = 0;
   places_.clear();
   apply(SceneEvent::session_started);
 }
@@ -212,6 +213,7 @@ AckAnswer CellController::pick_result(std::uint32_t pick_id, robot::PickOutcome 
     spdlog::warn("cell: pick {} {}", pick_id, name);
   }
   ++generation_;
+  unconfirmed_ = 0;
   apply(SceneEvent::scene_changed);
   return AckAnswer::ack();
 }
@@ -356,8 +358,17 @@ void CellController::on_detected(std::uint64_t generation, vision::DetectionResu
   candidates_ = std::move(result.candidates);
   fault_ = FaultCode::none;
   const auto offer = offerable(candidates_);
+  spdlog::info("cell: detection {:.1f} ms: {} boxes seen, {} offerable ({})", last_detection_ms_, boxes_seen_,
+               offer.size(), result.termination);
   if (!offer.empty()) {
+    unconfirmed_ = 0;
     apply(SceneEvent::detected_pickable);
+  } else if (unconfirmed_ < options_.confirm_captures) {
+    ++unconfirmed_;
+    ++stats_.confirm_captures;
+    spdlog::info("cell: nothing to offer: capturing again to confirm ({} of {})", unconfirmed_,
+                 options_.confirm_captures);
+    if (apply(SceneEvent::detected_unconfirmed)) start_capture();
   } else if (boxes_seen_ == 0 && candidates_.empty()) {
     apply(SceneEvent::detected_empty);
   } else {
@@ -367,8 +378,6 @@ void CellController::on_detected(std::uint64_t generation, vision::DetectionResu
                            : std::to_string(candidates_.size()) + " boxes left, all set aside after failed picks";
     apply(SceneEvent::detected_unpickable);
   }
-  spdlog::info("cell: detection {:.1f} ms: {} boxes seen, {} offerable ({})", last_detection_ms_, boxes_seen_,
-               offer.size(), result.termination);
 }
 
 void CellController::on_scanned(std::uint32_t pick_id, ScanOutcome outcome) {

@@ -26,6 +26,7 @@ constexpr SceneTransition kSceneTable[] = {
   {S::detecting,    SE::detected_pickable,   S::ready,          "rank the faces; GET_PICK can be answered"},
   {S::detecting,    SE::detected_empty,      S::empty,          "answer EMPTY"},
   {S::detecting,    SE::detected_unpickable, S::no_pick,        "answer NO_PICK"},
+  {S::detecting,    SE::detected_unconfirmed, S::capturing,     "nothing to offer: capture again to confirm (confirm_captures)"},
   {S::empty,        SE::relook_due,          S::capturing,      "look again: the robot idles out of view (a refill?)"},
   {S::no_pick,      SE::relook_due,          S::capturing,      "look again: the robot idles out of view (help given?)"},
   {std::nullopt,    SE::scene_changed,       S::awaiting_clear, "what was seen is stale; capture at the next CLEAR_OF_VIEW"},
@@ -100,6 +101,7 @@ const char* to_string(SceneEvent event) {
     case SE::detected_pickable: return "detected_pickable";
     case SE::detected_empty: return "detected_empty";
     case SE::detected_unpickable: return "detected_unpickable";
+    case SE::detected_unconfirmed: return "detected_unconfirmed";
     case SE::relook_due: return "relook_due";
     case SE::scene_changed: return "scene_changed";
   }

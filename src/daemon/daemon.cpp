@@ -92,6 +92,7 @@ std::string Daemon::Parts::status_json() const {
       {"picks_ok", stats.picks_ok},
       {"picks_failed", stats.picks_failed},
       {"places_set_aside", stats.places_set_aside},
+      {"confirm_captures", stats.confirm_captures},
       {"barcodes_read", stats.barcodes_read},
       {"outfeeds", stats.outfeeds},
       {"rejects", stats.rejects},
@@ -167,7 +168,9 @@ Daemon::Daemon(config::Config config, config::DaemonCommandLine command_line) : 
   cell::Detector detector = [pipeline](const FrameSet& frames, const CellCalibration&) {
     return pipeline->detect(frames);
   };
-  p.cell = std::make_unique<cell::CellController>(c.cell, deg_to_rad(c.robot.reference_yaw_deg), *p.source,
+  cell::CellOptions cell_options = c.cell;
+  if (c.sensors.source == "replay") cell_options.confirm_captures = 0;  // a capture plays the next recorded frame
+  p.cell = std::make_unique<cell::CellController>(cell_options, deg_to_rad(c.robot.reference_yaw_deg), *p.source,
                                                   std::move(detector), std::move(reader), *p.log);
   p.server = std::make_unique<robot::RobotServer>(c.robot, *p.cell, p.io);
   p.server->start();

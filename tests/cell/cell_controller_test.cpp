@@ -115,6 +115,7 @@ class CellControllerTest : public ::testing::Test {
     fs::remove_all(directory_);
     options_.handoff.directory = directory_.string();
     options_.sensor_retry_s = 0.02;
+    options_.confirm_captures = 0;  // the scripts below speak of one detection per answer; see the Confirm tests
     detector_.script({[] { return detection({candidate_at(0.1, 0.0, 0.2), candidate_at(-0.1, 0.05, 0.15)}, 2); }});
   }
   void TearDown() override {
@@ -313,6 +314,49 @@ TEST_F(CellControllerTest, AnEmptyBinIsLookedAtAgainWhileTheRobotKeepsAsking) {
   ASSERT_TRUE(wait_scene(SceneState::ready));                // refilled
   EXPECT_EQ(source_.captures(), 2);
   EXPECT_EQ(cell.get_pick().kind, PickAnswer::Kind::pick);
+}
+
+// One bad frame (nothing found) among good ones: confirmed by fresh captures, it does not stop the robot.
+TEST_F(CellControllerTest, NothingToOfferIsConfirmedBeforeNoPick) {
+  options_.confirm_captures = 2;
+  detector_.script({[] { return detection({}, 2); }, [] { return detection({candidate_at(0.0, 0.0, 0.1)}, 1); }});
+  auto& cell = make_cell();
+  start_session(cell);
+  ASSERT_TRUE(wait_scene(SceneState::ready));
+  EXPECT_EQ(source_.captures(), 2);
+  EXPECT_EQ(cell.stats().confirm_captures, 1);
+  EXPECT_EQ(cell.get_pick().kind, PickAnswer::Kind::pick);
+}
+
+TEST_F(CellControllerTest, AnEmptyBinIsAnsweredAfterTheConfirmingCaptures) {
+  options_.confirm_captures = 2;
+  options_.relook_s = 0.1;
+  detector_.script({[] { return detection({}, 0); }});
+  auto& cell = make_cell();
+  start_session(cell);
+  ASSERT_TRUE(wait_scene(SceneState::empty));
+  EXPECT_EQ(source_.captures(), 3);  // the first and two to confirm it
+  EXPECT_EQ(cell.get_pick().kind, PickAnswer::Kind::empty);
+  // A relook after the answer stood takes one capture: it was confirmed already.
+  std::this_thread::sleep_for(150ms);
+  EXPECT_EQ(cell.get_pick().kind, PickAnswer::Kind::empty);
+  ASSERT_TRUE(cell.wait_until([this](SceneState, PickState) { return source_.captures() == 4; }, 5s));
+  ASSERT_TRUE(wait_scene(SceneState::empty));
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(source_.captures(), 4);
+}
+
+TEST_F(CellControllerTest, APickResultStartsTheConfirmationsAnew) {
+  options_.confirm_captures = 1;
+  detector_.script({[] { return detection({candidate_at(0.0, 0.0, 0.1)}, 1); }, [] { return detection({}, 0); }});
+  auto& cell = make_cell();
+  start_session(cell);
+  ASSERT_TRUE(wait_scene(SceneState::ready));
+  const auto id = cell.get_pick().pose.pick_id;
+  ASSERT_TRUE(cell.pick_result(id, PickOutcome::picked).ok);
+  cell.clear_of_view();
+  ASSERT_TRUE(wait_scene(SceneState::empty));
+  EXPECT_EQ(source_.captures(), 3);  // the pick's, then the empty bin and one to confirm it
 }
 
 TEST_F(CellControllerTest, NoRelookWhenTurnedOff) {

@@ -44,6 +44,7 @@ struct CellStats {
   int picks_ok = 0;      ///< vacuum confirmed
   int picks_failed = 0;  ///< missed, dropped or aborted
   int places_set_aside = 0;
+  int confirm_captures = 0;  ///< captures taken to confirm a detection with nothing to offer
   int barcodes_read = 0;
   int outfeeds = 0;
   int rejects = 0;
@@ -130,6 +131,7 @@ class CellController final : public robot::CellPort {
   std::chrono::steady_clock::time_point concluded_at_;  ///< when the scene became empty or no_pick
   std::string no_pick_message_;
   NoPickReason no_pick_reason_ = NoPickReason::none_reachable;
+  int unconfirmed_ = 0;  ///< detections in a row of this scene with nothing to offer (cell.confirm_captures)
   std::optional<ActivePick> active_;
   std::optional<robot::DestinationAnswer> last_destination_;  ///< repeated if the robot asks again
   std::set<std::uint32_t> issued_ids_;

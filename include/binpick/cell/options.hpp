@@ -73,6 +73,7 @@ struct CellOptions {
   double place_radius_mm = 30.0;          ///< picks closer than this are "the same place"
   int wait_retry_ms = 200;                ///< retry-after sent with WAIT
   double relook_s = 10.0;                 ///< EMPTY / NO_PICK for this long: the next GET_PICK looks again
+  int confirm_captures = 2;               ///< fresh captures that must agree before EMPTY / NO_PICK is answered
   std::string vacuum_host = "127.0.0.1";  ///< virtual cell: where the world's vacuum line service listens
   int vacuum_port = 5101;                 ///< virtual cell: its port (0 = any free port, logged)
   std::string virtual_world_file;         ///< virtual cell: the bin's state kept across restarts; empty = anew
@@ -96,6 +97,12 @@ struct CellOptions {
             "asking again and again, idles out of the cameras' view, and the bin may have been refilled or "
             "helped; 0: look again only at the next CLEAR_OF_VIEW.",
             schema::range(0.0, 3600.0));
+    v.field("confirm_captures", confirm_captures,
+            "A detection with nothing to offer is checked by this many fresh captures (the robot is still out of "
+            "view) before EMPTY or NO_PICK is answered: one bad frame must not stop the robot with boxes in the "
+            "bin. A relook after the answer stood is not checked again. A replay (sensors.source = replay) takes "
+            "none: each capture would play the next recorded frame.",
+            schema::range(0, 10));
     v.field("vacuum_host", vacuum_host,
             "Virtual cell only (sensors.source = sim): address of the world's vacuum line service, which "
             "binpick-robot-sim --vacuum asks whether a pose holds a box (docs/rapid.md).");

@@ -38,6 +38,7 @@ enum class SceneEvent : std::uint8_t {
   detected_pickable,
   detected_empty,
   detected_unpickable,
+  detected_unconfirmed, ///< nothing to offer, not yet confirmed by cell.confirm_captures fresh captures
   relook_due,           ///< GET_PICK after EMPTY / NO_PICK stood for cell.relook_s (the robot idles out of view)
   scene_changed,        ///< a PICK_RESULT: the box left (or moved): what was seen is stale
 };
