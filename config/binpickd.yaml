@@ -236,6 +236,30 @@ perception:
     # cut along RGB seams and outlined from depth (much faster; the segmenter is tuned for packed
     # pallets).
     use_segmenter: false
+    # Saturated patches of glossy faces rebuilt from their rim.
+    saturation_fill:
+      # Fill saturated patches (no depth, saturated amplitude: glossy faces facing the sensor) from
+      # the plane of the face's rim around them. Needs the amplitude image (sensors.tof.amplitude).
+      enabled: true
+      # Amplitude (counts) at or above which a pixel without depth is saturated. [1 to 65535]
+      saturated_amplitude: 1500
+      # Saturated patches of fewer pixels are left to the hole filler. [1 to 10000]
+      min_patch_px: 6
+      # Width of the rim read around a patch (pixels). [1 to 5]
+      rim_px: 2
+      # Rim pixels this near the rim's plane, or within 2.5 times its RMS if that is more, lie on
+      # the face (m). [0.001 to 0.1]
+      rim_tolerance_m: 0.012
+      # Share of the rim that must lie on the face. [0 to 1]
+      min_rim_share: 0.25
+      # Of 8 directions around the patch, how many the face's rim must cover (a neighbour's face
+      # touches one side only). [1 to 8]
+      min_sectors: 5
+      # The face's normal must lie within this of the sensor ray: a face turned further away does
+      # not saturate, so the rim is something else. [1 to 90]
+      max_tilt_deg: 25
+      # The rim's plane must fit within this RMS (m). [0.0005 to 0.05]
+      max_rms_m: 0.015
     # Edge-preserving depth smoothing.
     smoothing:
       # Smooth the depth image before normals and planes.

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "parallel.hpp"
+#include <Eigen/Cholesky>
 #include <opencv2/imgproc.hpp>
 
 namespace binpick::vision {
@@ -26,6 +27,118 @@ cv::Mat DepthSmoother::smooth(const cv::Mat& depth_m) const {
   cv::bilateralFilter(depth_m, out, options_.diameter_px, options_.sigma_depth_m, options_.sigma_space_px);
   out.setTo(0.0f, depth_m <= 0.0f);
   return out;
+}
+
+int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
+  if (!options_.enabled || depth_m.empty() || depth_m.type() != CV_32FC1 || amplitude.type() != CV_16UC1 ||
+      amplitude.size() != depth_m.size()) {
+    return 0;
+  }
+  cv::Mat amplitude_high;
+  cv::compare(amplitude, options_.saturated_amplitude, amplitude_high, cv::CMP_GE);
+  const cv::Mat saturated = amplitude_high & (depth_m <= 0.0f);
+  cv::Mat patches, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(saturated, patches, stats, centroids, 8, CV_32S);
+  const cv::Mat rim_kernel =
+      cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * options_.rim_px + 1, 2 * options_.rim_px + 1));
+  const double cos_max_tilt = std::cos(options_.max_tilt_deg * kDegToRad);
+  int filled = 0;
+  for (int patch = 1; patch < count; ++patch) {
+    if (stats.at<int>(patch, cv::CC_STAT_AREA) < options_.min_patch_px) continue;
+    // Work in the patch's bounding box grown by the rim.
+    const cv::Rect box = cv::Rect(stats.at<int>(patch, cv::CC_STAT_LEFT) - options_.rim_px,
+                                  stats.at<int>(patch, cv::CC_STAT_TOP) - options_.rim_px,
+                                  stats.at<int>(patch, cv::CC_STAT_WIDTH) + 2 * options_.rim_px,
+                                  stats.at<int>(patch, cv::CC_STAT_HEIGHT) + 2 * options_.rim_px) &
+                         cv::Rect(0, 0, depth_m.cols, depth_m.rows);
+    const cv::Mat inside = patches(box) == patch;
+    cv::Mat grown;
+    cv::dilate(inside, grown, rim_kernel);
+    // The rim: measured pixels next to the patch, as inverse depth over the ray's (x/z, y/z).
+    struct RimPixel {
+      Eigen::Vector3d ray;  // (x/z, y/z, 1)
+      double z;
+      int sector;
+    };
+    const cv::Point2d centre(centroids.at<double>(patch, 0), centroids.at<double>(patch, 1));
+    std::vector<RimPixel> rim;
+    for (int v = 0; v < box.height; ++v) {
+      for (int u = 0; u < box.width; ++u) {
+        const float z = depth_m.at<float>(box.y + v, box.x + u);
+        if (!grown.at<std::uint8_t>(v, u) || inside.at<std::uint8_t>(v, u) || !(z > 0.0f)) continue;
+        const double angle = std::atan2(box.y + v - centre.y, box.x + u - centre.x);
+        const int sector =
+            static_cast<int>(std::floor((angle + 3.14159265358979323846) / (3.14159265358979323846 / 4.0))) % 8;
+        rim.push_back({intrinsics_.unproject({box.x + u, box.y + v}), static_cast<double>(z), sector});
+      }
+    }
+    if (rim.size() < 4) continue;
+    // The face: the plane of the nearest rim pixels, grown to every rim pixel near it. The
+    // nearest tenth lies about 1.3 sigma of the range noise in front of the face, so the first
+    // set reaches a tolerance and a half behind it; the fit then keeps what lies within the
+    // tolerance (or 2.5 RMS, for noisy single frames) on either side.
+    std::vector<double> depths;
+    for (const RimPixel& p : rim) depths.push_back(p.z);
+    std::nth_element(depths.begin(), depths.begin() + static_cast<long>(depths.size() / 10), depths.end());
+    const double nearest = depths[depths.size() / 10];
+    std::vector<bool> on_face(rim.size());
+    for (std::size_t k = 0; k < rim.size(); ++k) on_face[k] = rim[k].z <= nearest + 2.5 * options_.rim_tolerance_m;
+    double tolerance = options_.rim_tolerance_m;
+    Eigen::Vector3d plane = Eigen::Vector3d::Zero();  // a x/z + b y/z + c = 1/z
+    bool fitted = false;
+    for (int round = 0; round < 3; ++round) {
+      Eigen::Matrix3d normal_matrix = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+      int members = 0;
+      for (std::size_t k = 0; k < rim.size(); ++k) {
+        if (!on_face[k]) continue;
+        normal_matrix += rim[k].ray * rim[k].ray.transpose();
+        rhs += rim[k].ray / rim[k].z;
+        ++members;
+      }
+      if (members < 4) break;
+      const Eigen::LDLT<Eigen::Matrix3d> solver(normal_matrix);
+      if (solver.info() != Eigen::Success) break;
+      plane = solver.solve(rhs);
+      fitted = true;
+      double squares = 0.0;
+      for (std::size_t k = 0; k < rim.size(); ++k) {
+        if (on_face[k]) squares += std::pow(1.0 / plane.dot(rim[k].ray) - rim[k].z, 2);
+      }
+      tolerance = std::max(options_.rim_tolerance_m, 2.5 * std::sqrt(squares / members));
+      for (std::size_t k = 0; k < rim.size(); ++k) {
+        const double along = plane.dot(rim[k].ray);
+        on_face[k] = along > 0.0 && std::abs(1.0 / along - rim[k].z) <= tolerance;
+      }
+    }
+    if (!fitted) continue;
+    int members = 0;
+    double squares = 0.0;
+    std::array<bool, 8> sectors{};
+    for (std::size_t k = 0; k < rim.size(); ++k) {
+      if (!on_face[k]) continue;
+      ++members;
+      squares += std::pow(1.0 / plane.dot(rim[k].ray) - rim[k].z, 2);
+      sectors[static_cast<std::size_t>(rim[k].sector)] = true;
+    }
+    const Eigen::Vector3d centre_ray = intrinsics_.unproject({centre.x, centre.y});
+    const double facing = plane.normalized().dot(centre_ray.normalized());
+    if (members < 4 || members < options_.min_rim_share * static_cast<double>(rim.size()) ||
+        std::count(sectors.begin(), sectors.end(), true) < options_.min_sectors ||
+        std::sqrt(squares / members) > options_.max_rms_m || facing < cos_max_tilt) {
+      continue;
+    }
+    for (int v = 0; v < box.height; ++v) {
+      for (int u = 0; u < box.width; ++u) {
+        if (!inside.at<std::uint8_t>(v, u)) continue;
+        const double along = plane.dot(intrinsics_.unproject({box.x + u, box.y + v}));
+        if (along <= 0.0) continue;
+        depth_m.at<float>(box.y + v, box.x + u) = static_cast<float>(1.0 / along);
+        ++filled;
+      }
+    }
+  }
+  return filled;
 }
 
 int HoleFiller::fill(cv::Mat& depth_m) const {

@@ -46,6 +46,7 @@ class Pipeline::Impl {
         segmenter(std::move(rgb_segmenter)),
         fusion(calib),
         viewpoint(calib.T_base_depth.translation()),
+        saturation_filler(opts.fast.saturation_fill, calib.depth),
         smoother(opts.fast.smoothing),
         hole_filler(opts.fast.hole_filling),
         normals(opts.fast.normals),
@@ -62,7 +63,10 @@ class Pipeline::Impl {
   void localize_fast(const cv::Mat& depth_m, const cv::Mat& amplitude, const cv::Mat& bgr,
                      const SegmentationResult& segmentation, detail::LapTimer& clock, DetectionResult& result,
                      PipelineTrace& trace) const {
-    cv::Mat depth = smoother.smooth(depth_m);
+    // Saturated patches are filled in the measured depth: the smoothing and the edge fit's refit read it.
+    cv::Mat measured = depth_m.clone();
+    result.counts["saturated_filled"] = saturation_filler.fill(measured, amplitude);
+    cv::Mat depth = smoother.smooth(measured);
     result.counts["holes_filled"] = hole_filler.fill(depth);
     clock.lap("depth_filter");
     trace.cloud = fusion.fuse(depth, bgr, segmentation.labels);
@@ -118,7 +122,7 @@ class Pipeline::Impl {
     result.counts["faces_after_seams"] = static_cast<int>(trace.faces.size());
     clock.lap("seam_split");
     // The refit uses the unsmoothed depth: smoothing pulls pixels near an edge towards the floor.
-    const OrganizedCloud raw = fusion.fuse(depth_m, cv::Mat(), cv::Mat());
+    const OrganizedCloud raw = fusion.fuse(measured, cv::Mat(), cv::Mat());
     std::vector<EdgeFitReport> fitted(trace.faces.size());
     for_each_index(static_cast<int>(trace.faces.size()), [&](int f) {
       Face& face = trace.faces[static_cast<std::size_t>(f)];
@@ -174,6 +178,7 @@ class Pipeline::Impl {
   std::unique_ptr<Segmenter> segmenter;
   Fusion fusion;
   Eigen::Vector3d viewpoint;
+  SaturationFiller saturation_filler;
   DepthSmoother smoother;
   HoleFiller hole_filler;
   OrganizedNormals normals;

@@ -15,6 +15,7 @@ namespace binpick::vision {
 struct FastLocalizerOptions {
   bool use_segmenter = false;  ///< run the RGB segmenter (segmentation.fast) and respect its segments
   DepthSmoothingOptions smoothing;
+  SaturationFillOptions saturation_fill;
   HoleFillingOptions hole_filling;
   OrganizedNormalsOptions normals;
   RegionGrowingOptions region_growing;
@@ -30,6 +31,7 @@ struct FastLocalizerOptions {
     v.field("use_segmenter", use_segmenter,
             "Run the fast RGB segmenter and keep faces within its segments. Off: faces come from depth, are cut "
             "along RGB seams and outlined from depth (much faster; the segmenter is tuned for packed pallets).");
+    v.section("saturation_fill", saturation_fill, "Saturated patches of glossy faces rebuilt from their rim.");
     v.section("smoothing", smoothing, "Edge-preserving depth smoothing.");
     v.section("hole_filling", hole_filling, "Filling of depth dropouts.");
     v.section("normals", normals, "Normals from pixel neighbourhoods.");

@@ -44,6 +44,64 @@ class DepthSmoother {
   DepthSmoothingOptions options_;
 };
 
+/// Rebuilds a glossy face's saturated patch from the face around it.
+///
+/// Where a glossy top faces the sensor its specular return saturates the ToF
+/// pixels, which then read no depth (but a saturated amplitude), often over
+/// most of a small box's top: the box is not found and the box it lies on
+/// looks covered. Off the specular direction the same face still reads well,
+/// as a rim around the patch. A patch whose nearest rim pixels lie on one
+/// plane turned towards the sensor (a saturating face faces it), and surround
+/// the patch, is filled from that plane.
+struct SaturationFillOptions {
+  bool enabled = true;
+  double saturated_amplitude = 1500.0;  ///< amplitude counts at which a pixel without depth counts as saturated
+  int min_patch_px = 6;                 ///< smaller saturated patches are left to the hole filler
+  int rim_px = 2;                       ///< the rim: this many pixels around the patch
+  double rim_tolerance_m = 0.012;       ///< rim pixels this near the rim's plane (or 2.5 RMS) belong to the face
+  double min_rim_share = 0.25;          ///< share of the rim that must lie on the face
+  int min_sectors = 5;                  ///< of 8 directions around the patch, how many the face's rim must cover
+  double max_tilt_deg = 25.0;           ///< the face's normal within this of the sensor ray
+  double max_rms_m = 0.015;             ///< the rim's plane must fit this well (a single frame's noise is ~1 cm)
+
+  template <class Visitor>
+  void describe(Visitor& v) {
+    v.field("enabled", enabled,
+            "Fill saturated patches (no depth, saturated amplitude: glossy faces facing the sensor) from the plane "
+            "of the face's rim around them. Needs the amplitude image (sensors.tof.amplitude).");
+    v.field("saturated_amplitude", saturated_amplitude,
+            "Amplitude (counts) at or above which a pixel without depth is saturated.", schema::range(1.0, 65535.0));
+    v.field("min_patch_px", min_patch_px, "Saturated patches of fewer pixels are left to the hole filler.",
+            schema::range(1, 10000));
+    v.field("rim_px", rim_px, "Width of the rim read around a patch (pixels).", schema::range(1, 5));
+    v.field("rim_tolerance_m", rim_tolerance_m, "Rim pixels this near the rim's plane, or within 2.5 times its RMS if that is more, lie on the face (m).",
+            schema::range(0.001, 0.1));
+    v.field("min_rim_share", min_rim_share, "Share of the rim that must lie on the face.", schema::range(0.0, 1.0));
+    v.field("min_sectors", min_sectors,
+            "Of 8 directions around the patch, how many the face's rim must cover (a neighbour's face touches "
+            "one side only).",
+            schema::range(1, 8));
+    v.field("max_tilt_deg", max_tilt_deg,
+            "The face's normal must lie within this of the sensor ray: a face turned further away does not "
+            "saturate, so the rim is something else.",
+            schema::range(1.0, 90.0));
+    v.field("max_rms_m", max_rms_m, "The rim's plane must fit within this RMS (m).", schema::range(0.0005, 0.05));
+  }
+};
+
+class SaturationFiller {
+ public:
+  SaturationFiller(const SaturationFillOptions& options, const CameraIntrinsics& depth_intrinsics)
+      : options_(options), intrinsics_(depth_intrinsics) {}
+  /// Fills CV_32FC1 metres (depth along the optical axis) in place from CV_16UC1 amplitude;
+  /// returns how many pixels were filled (0 without an amplitude image of the same size).
+  int fill(cv::Mat& depth_m, const cv::Mat& amplitude) const;
+
+ private:
+  SaturationFillOptions options_;
+  CameraIntrinsics intrinsics_;
+};
+
 /// Fills dropouts (glossy spots, multipath) from agreeing neighbours, never across a depth edge.
 struct HoleFillingOptions {
   bool enabled = true;
