@@ -87,6 +87,7 @@ void CellController::session_started(std::uint32_t session_id, const std::string
   apply(PickEvent::session_started);
   ++generation_;
   unconfirmed_ = 0;
+  streak_ = {};
   places_.clear();
   apply(SceneEvent::session_started);
 }
@@ -214,6 +215,7 @@ AckAnswer CellController::pick_result(std::uint32_t pick_id, robot::PickOutcome 
   }
   ++generation_;
   unconfirmed_ = 0;
+  streak_ = {};
   apply(SceneEvent::scene_changed);
   return AckAnswer::ack();
 }
@@ -362,14 +364,26 @@ void CellController::on_detected(std::uint64_t generation, vision::DetectionResu
                offer.size(), result.termination);
   if (!offer.empty()) {
     unconfirmed_ = 0;
+    streak_ = {};
     apply(SceneEvent::detected_pickable);
-  } else if (unconfirmed_ < options_.confirm_captures) {
+    return;
+  }
+  ++streak_.detections;
+  if (boxes_seen_ == 0 && candidates_.empty()) ++streak_.empty;
+  if (unconfirmed_ < options_.confirm_captures) {
     ++unconfirmed_;
     ++stats_.confirm_captures;
     spdlog::info("cell: nothing to offer: capturing again to confirm ({} of {})", unconfirmed_,
                  options_.confirm_captures);
     if (apply(SceneEvent::detected_unconfirmed)) start_capture();
-  } else if (boxes_seen_ == 0 && candidates_.empty()) {
+    return;
+  }
+  // The captures of the streak vote: a stray face in one frame of an empty bin does not make it NO_PICK.
+  const bool empty = 2 * streak_.empty > streak_.detections;
+  streak_ = {};
+  if (empty) {
+    boxes_seen_ = 0;
+    candidates_.clear();
     apply(SceneEvent::detected_empty);
   } else {
     no_pick_reason_ = candidates_.empty() ? NoPickReason::none_reachable : NoPickReason::all_set_aside;

@@ -346,6 +346,26 @@ TEST_F(CellControllerTest, AnEmptyBinIsAnsweredAfterTheConfirmingCaptures) {
   EXPECT_EQ(source_.captures(), 4);
 }
 
+// An empty bin whose last confirming frame shows one stray face: the captures vote, EMPTY.
+TEST_F(CellControllerTest, TheConfirmingCapturesVoteBetweenEmptyAndNoPick) {
+  options_.confirm_captures = 2;
+  detector_.script({[] { return detection({}, 0); }, [] { return detection({}, 0); }, [] { return detection({}, 1); }});
+  auto& cell = make_cell();
+  start_session(cell);
+  ASSERT_TRUE(wait_scene(SceneState::empty));
+  EXPECT_EQ(cell.get_pick().kind, PickAnswer::Kind::empty);
+  EXPECT_EQ(cell.status().boxes_seen, 0);
+}
+
+TEST_F(CellControllerTest, MostCapturesSeeingAnUnreachableBoxGiveNoPick) {
+  options_.confirm_captures = 2;
+  detector_.script({[] { return detection({}, 1); }, [] { return detection({}, 0); }, [] { return detection({}, 1); }});
+  auto& cell = make_cell();
+  start_session(cell);
+  ASSERT_TRUE(wait_scene(SceneState::no_pick));
+  EXPECT_EQ(cell.get_pick().kind, PickAnswer::Kind::no_pick);
+}
+
 TEST_F(CellControllerTest, APickResultStartsTheConfirmationsAnew) {
   options_.confirm_captures = 1;
   detector_.script({[] { return detection({candidate_at(0.0, 0.0, 0.1)}, 1); }, [] { return detection({}, 0); }});

@@ -132,6 +132,10 @@ class CellController final : public robot::CellPort {
   std::string no_pick_message_;
   NoPickReason no_pick_reason_ = NoPickReason::none_reachable;
   int unconfirmed_ = 0;  ///< detections in a row of this scene with nothing to offer (cell.confirm_captures)
+  struct Streak {
+    int detections = 0;  ///< with nothing to offer, since the last answer
+    int empty = 0;       ///< of them, those that saw no box at all
+  } streak_;             ///< the vote between EMPTY and NO_PICK
   std::optional<ActivePick> active_;
   std::optional<robot::DestinationAnswer> last_destination_;  ///< repeated if the robot asks again
   std::set<std::uint32_t> issued_ids_;
