@@ -247,18 +247,17 @@ perception:
       min_patch_px: 6
       # Width of the rim read around a patch (pixels). [1 to 5]
       rim_px: 2
-      # Rim pixels this near the rim's plane, or within 2.5 times its RMS if that is more, lie on
-      # the face (m). [0.001 to 0.1]
+      # Rim pixels this near the face's plane (square to the ray through the patch's centre, at the
+      # rim's median distance), or within 2.5 times their RMS if that is more, lie on the face (m).
+      # [0.001 to 0.1]
       rim_tolerance_m: 0.012
       # Share of the rim that must lie on the face. [0 to 1]
       min_rim_share: 0.25
       # Of 8 directions around the patch, how many the face's rim must cover (a neighbour's face
       # touches one side only). [1 to 8]
       min_sectors: 5
-      # The face's normal must lie within this of the sensor ray: a face turned further away does
-      # not saturate, so the rim is something else. [1 to 90]
-      max_tilt_deg: 25
-      # The rim's plane must fit within this RMS (m). [0.0005 to 0.05]
+      # The face's rim must lie within this RMS of its plane (m); a face turned away from the sensor
+      # does not saturate, and its rim does not lie square to the ray. [0.0005 to 0.05]
       max_rms_m: 0.015
     # Edge-preserving depth smoothing.
     smoothing:

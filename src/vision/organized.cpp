@@ -8,7 +8,6 @@
 #include <limits>
 
 #include "parallel.hpp"
-#include <Eigen/Cholesky>
 #include <opencv2/imgproc.hpp>
 
 namespace binpick::vision {
@@ -29,6 +28,61 @@ cv::Mat DepthSmoother::smooth(const cv::Mat& depth_m) const {
   return out;
 }
 
+namespace {
+
+/// A measured pixel next to a saturated patch.
+struct RimPixel {
+  Eigen::Vector3d ray;  ///< (x/z, y/z, 1) in the depth frame
+  double z;             ///< depth along the optical axis (m)
+  int sector;           ///< of 8 directions around the patch's centre
+};
+
+/// The plane n.X = distance of given normal through a patch's rim.
+struct RimPlane {
+  Eigen::Vector3d normal;
+  double distance = 0.0;
+  double rms = std::numeric_limits<double>::infinity();
+  int members = 0;
+  std::vector<bool> on_face;
+};
+
+/// Its distance from the nearest rim pixels, by median: the rim also holds mixed pixels at the
+/// face's edges, which read farther. The nearest tenth lies about 1.3 sigma of the range noise in
+/// front of the face, so the first set reaches a tolerance and a half behind it; then what lies
+/// within the tolerance (or 2.5 RMS, for noisy single frames) of the median, three times.
+RimPlane fit_rim(const std::vector<RimPixel>& rim, const Eigen::Vector3d& normal, double tolerance_m) {
+  RimPlane plane;
+  plane.normal = normal;
+  std::vector<double> along(rim.size());
+  for (std::size_t k = 0; k < rim.size(); ++k) along[k] = normal.dot(rim[k].ray) * rim[k].z;
+  std::vector<double> sorted = along;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 10), sorted.end());
+  const double nearest = sorted[sorted.size() / 10];
+  plane.on_face.resize(rim.size());
+  for (std::size_t k = 0; k < rim.size(); ++k) plane.on_face[k] = along[k] <= nearest + 2.5 * tolerance_m;
+  for (int round = 0; round < 3; ++round) {
+    std::vector<double> on;
+    for (std::size_t k = 0; k < rim.size(); ++k) {
+      if (plane.on_face[k]) on.push_back(along[k]);
+    }
+    if (on.size() < 4) break;
+    std::nth_element(on.begin(), on.begin() + static_cast<long>(on.size() / 2), on.end());
+    plane.distance = on[on.size() / 2];
+    double squares = 0.0;
+    for (const double d : on) squares += (d - plane.distance) * (d - plane.distance);
+    plane.rms = std::sqrt(squares / static_cast<double>(on.size()));
+    const double tolerance = std::max(tolerance_m, 2.5 * plane.rms);
+    plane.members = 0;
+    for (std::size_t k = 0; k < rim.size(); ++k) {
+      plane.on_face[k] = std::abs(along[k] - plane.distance) <= tolerance;
+      if (plane.on_face[k]) ++plane.members;
+    }
+  }
+  return plane;
+}
+
+}  // namespace
+
 int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
   if (!options_.enabled || depth_m.empty() || depth_m.type() != CV_32FC1 || amplitude.type() != CV_16UC1 ||
       amplitude.size() != depth_m.size()) {
@@ -41,7 +95,6 @@ int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
   const int count = cv::connectedComponentsWithStats(saturated, patches, stats, centroids, 8, CV_32S);
   const cv::Mat rim_kernel =
       cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * options_.rim_px + 1, 2 * options_.rim_px + 1));
-  const double cos_max_tilt = std::cos(options_.max_tilt_deg * kDegToRad);
   int filled = 0;
   for (int patch = 1; patch < count; ++patch) {
     if (stats.at<int>(patch, cv::CC_STAT_AREA) < options_.min_patch_px) continue;
@@ -54,12 +107,7 @@ int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
     const cv::Mat inside = patches(box) == patch;
     cv::Mat grown;
     cv::dilate(inside, grown, rim_kernel);
-    // The rim: measured pixels next to the patch, as inverse depth over the ray's (x/z, y/z).
-    struct RimPixel {
-      Eigen::Vector3d ray;  // (x/z, y/z, 1)
-      double z;
-      int sector;
-    };
+    // The rim: measured pixels next to the patch, each with its ray and depth.
     const cv::Point2d centre(centroids.at<double>(patch, 0), centroids.at<double>(patch, 1));
     std::vector<RimPixel> rim;
     for (int v = 0; v < box.height; ++v) {
@@ -73,67 +121,30 @@ int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
       }
     }
     if (rim.size() < 4) continue;
-    // The face: the plane of the nearest rim pixels, grown to every rim pixel near it. The
-    // nearest tenth lies about 1.3 sigma of the range noise in front of the face, so the first
-    // set reaches a tolerance and a half behind it; the fit then keeps what lies within the
-    // tolerance (or 2.5 RMS, for noisy single frames) on either side.
-    std::vector<double> depths;
-    for (const RimPixel& p : rim) depths.push_back(p.z);
-    std::nth_element(depths.begin(), depths.begin() + static_cast<long>(depths.size() / 10), depths.end());
-    const double nearest = depths[depths.size() / 10];
-    std::vector<bool> on_face(rim.size());
-    for (std::size_t k = 0; k < rim.size(); ++k) on_face[k] = rim[k].z <= nearest + 2.5 * options_.rim_tolerance_m;
-    double tolerance = options_.rim_tolerance_m;
-    Eigen::Vector3d plane = Eigen::Vector3d::Zero();  // a x/z + b y/z + c = 1/z
-    bool fitted = false;
-    for (int round = 0; round < 3; ++round) {
-      Eigen::Matrix3d normal_matrix = Eigen::Matrix3d::Zero();
-      Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-      int members = 0;
-      for (std::size_t k = 0; k < rim.size(); ++k) {
-        if (!on_face[k]) continue;
-        normal_matrix += rim[k].ray * rim[k].ray.transpose();
-        rhs += rim[k].ray / rim[k].z;
-        ++members;
-      }
-      if (members < 4) break;
-      const Eigen::LDLT<Eigen::Matrix3d> solver(normal_matrix);
-      if (solver.info() != Eigen::Success) break;
-      plane = solver.solve(rhs);
-      fitted = true;
-      double squares = 0.0;
-      for (std::size_t k = 0; k < rim.size(); ++k) {
-        if (on_face[k]) squares += std::pow(1.0 / plane.dot(rim[k].ray) - rim[k].z, 2);
-      }
-      tolerance = std::max(options_.rim_tolerance_m, 2.5 * std::sqrt(squares / members));
-      for (std::size_t k = 0; k < rim.size(); ++k) {
-        const double along = plane.dot(rim[k].ray);
-        on_face[k] = along > 0.0 && std::abs(1.0 / along - rim[k].z) <= tolerance;
-      }
+    // The face's orientation: level with the bin (boxes lie flat), or square to the ray through
+    // the patch's centre (a co-located emitter and sensor see a flat glossy face's highlight
+    // centred where its normal points at them; a clipped highlight is off by up to the specular
+    // lobe, a few degrees), whichever the rim fits closer.
+    RimPlane face = fit_rim(rim, intrinsics_.unproject({centre.x, centre.y}).normalized(), options_.rim_tolerance_m);
+    if (level_) {
+      const RimPlane level = fit_rim(rim, *level_, options_.rim_tolerance_m);
+      if (level.members >= face.members * 4 / 5 && level.rms <= face.rms) face = level;
     }
-    if (!fitted) continue;
-    int members = 0;
-    double squares = 0.0;
     std::array<bool, 8> sectors{};
     for (std::size_t k = 0; k < rim.size(); ++k) {
-      if (!on_face[k]) continue;
-      ++members;
-      squares += std::pow(1.0 / plane.dot(rim[k].ray) - rim[k].z, 2);
-      sectors[static_cast<std::size_t>(rim[k].sector)] = true;
+      if (face.on_face[k]) sectors[static_cast<std::size_t>(rim[k].sector)] = true;
     }
-    const Eigen::Vector3d centre_ray = intrinsics_.unproject({centre.x, centre.y});
-    const double facing = plane.normalized().dot(centre_ray.normalized());
-    if (members < 4 || members < options_.min_rim_share * static_cast<double>(rim.size()) ||
-        std::count(sectors.begin(), sectors.end(), true) < options_.min_sectors ||
-        std::sqrt(squares / members) > options_.max_rms_m || facing < cos_max_tilt) {
+    if (face.members < 4 || face.members < options_.min_rim_share * static_cast<double>(rim.size()) ||
+        std::count(sectors.begin(), sectors.end(), true) < options_.min_sectors || face.rms > options_.max_rms_m ||
+        face.distance <= 0.0) {
       continue;
     }
     for (int v = 0; v < box.height; ++v) {
       for (int u = 0; u < box.width; ++u) {
         if (!inside.at<std::uint8_t>(v, u)) continue;
-        const double along = plane.dot(intrinsics_.unproject({box.x + u, box.y + v}));
-        if (along <= 0.0) continue;
-        depth_m.at<float>(box.y + v, box.x + u) = static_cast<float>(1.0 / along);
+        const double cosine = face.normal.dot(intrinsics_.unproject({box.x + u, box.y + v}));
+        if (cosine <= 0.0) continue;
+        depth_m.at<float>(box.y + v, box.x + u) = static_cast<float>(face.distance / cosine);
         ++filled;
       }
     }

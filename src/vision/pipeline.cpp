@@ -38,6 +38,16 @@ cv::Rect bin_roi_in_rgb(const CellCalibration& calibration) {
 
 using detail::for_each_index;
 
+namespace {
+
+/// The bin floor's normal in the depth sensor's frame (the face a box lying flat shows).
+std::optional<Eigen::Vector3d> level_in_depth(const CellCalibration& calibration) {
+  if (!calibration.bin) return std::nullopt;
+  return (calibration.T_base_depth.linear().transpose() * calibration.bin->T_base_bin.linear().col(2)).normalized();
+}
+
+}  // namespace
+
 class Pipeline::Impl {
  public:
   Impl(const PerceptionOptions& opts, const CellCalibration& calib, std::unique_ptr<Segmenter> rgb_segmenter)
@@ -46,7 +56,7 @@ class Pipeline::Impl {
         segmenter(std::move(rgb_segmenter)),
         fusion(calib),
         viewpoint(calib.T_base_depth.translation()),
-        saturation_filler(opts.fast.saturation_fill, calib.depth),
+        saturation_filler(opts.fast.saturation_fill, calib.depth, level_in_depth(calib)),
         smoother(opts.fast.smoothing),
         hole_filler(opts.fast.hole_filling),
         normals(opts.fast.normals),

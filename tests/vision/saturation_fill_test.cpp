@@ -12,6 +12,11 @@ constexpr int kWidth = 60, kHeight = 40;
 
 CameraIntrinsics sensor() { return {kWidth, kHeight, 50.0, 50.0, 30.0, 20.0, {}}; }
 
+// The sensor looks straight down: the bin floor's normal is its optical axis.
+SaturationFiller filler(const SaturationFillOptions& options = {}) {
+  return SaturationFiller(options, sensor(), Eigen::Vector3d::UnitZ());
+}
+
 // The floor 1.2 m away, a box top 1.0 m away over `top`; pixels in `saturated` read no depth and
 // a saturated amplitude.
 struct Frame {
@@ -25,50 +30,62 @@ struct Frame {
   }
 };
 
+// A level top saturates around the point straight below the sensor (its highlight is centred where
+// the normal points at the sensor): here the principal point (30, 20).
 TEST(SaturationFiller, APatchInsideAGlossyTopIsFilledAtTheTopsDepth) {
-  Frame frame(cv::Rect(20, 12, 20, 14), cv::Rect(25, 15, 10, 8));
-  const int filled = SaturationFiller(SaturationFillOptions{}, sensor()).fill(frame.depth, frame.amplitude);
-  EXPECT_EQ(filled, 80);
-  for (int v = 15; v < 23; ++v) {
-    for (int u = 25; u < 35; ++u) EXPECT_NEAR(frame.depth.at<float>(v, u), 1.0f, 1e-4f) << u << ", " << v;
+  Frame frame(cv::Rect(20, 12, 20, 14), cv::Rect(25, 16, 11, 9));
+  const int filled = filler().fill(frame.depth, frame.amplitude);
+  EXPECT_EQ(filled, 99);
+  for (int v = 16; v < 25; ++v) {
+    for (int u = 25; u < 36; ++u) EXPECT_NEAR(frame.depth.at<float>(v, u), 1.0f, 3e-4f) << u << ", " << v;
   }
 }
 
 TEST(SaturationFiller, ATopSaturatedButForAnLShapedRimIsFilled) {
   // The top's valid rim only on two sides (left, bottom): the other sides see the floor.
   Frame frame(cv::Rect(20, 12, 20, 14), cv::Rect(23, 12, 17, 11));
-  const int filled = SaturationFiller(SaturationFillOptions{}, sensor()).fill(frame.depth, frame.amplitude);
-  EXPECT_EQ(filled, 17 * 11);
-  EXPECT_NEAR(frame.depth.at<float>(16, 30), 1.0f, 1e-4f);
+  EXPECT_EQ(filler().fill(frame.depth, frame.amplitude), 17 * 11);
+  for (const cv::Point corner : {cv::Point(23, 12), cv::Point(39, 12), cv::Point(23, 22), cv::Point(39, 22)}) {
+    EXPECT_NEAR(frame.depth.at<float>(corner), 1.0f, 1e-4f) << corner;
+  }
+}
+
+TEST(SaturationFiller, WithoutTheBinTheFaceIsSquareToThePatchsCentralRay) {
+  // The same clipped patch, centred 3 px (3.4 deg) from the principal point: a face saturates only
+  // within its specular lobe of facing the sensor, so square to that ray is a few degrees off.
+  Frame frame(cv::Rect(20, 12, 20, 14), cv::Rect(23, 12, 17, 11));
+  EXPECT_EQ(SaturationFiller(SaturationFillOptions{}, sensor()).fill(frame.depth, frame.amplitude), 17 * 11);
+  EXPECT_NEAR(frame.depth.at<float>(17, 31), 1.0f, 0.01f);
+  EXPECT_NEAR(frame.depth.at<float>(12, 39), 1.0f, 0.02f);
 }
 
 TEST(SaturationFiller, APatchBesideAHigherFaceOnOneSideIsLeftAlone) {
   // A patch on the floor beside a box: the nearest rim pixels are the box's edge, on one side only.
   // Filling from them would raise a phantom face over the floor; the patch is left to the hole filler.
   Frame frame(cv::Rect(20, 12, 20, 14), cv::Rect(40, 14, 6, 10));
-  EXPECT_EQ(SaturationFiller(SaturationFillOptions{}, sensor()).fill(frame.depth, frame.amplitude), 0);
+  EXPECT_EQ(filler().fill(frame.depth, frame.amplitude), 0);
   EXPECT_EQ(frame.depth.at<float>(18, 43), 0.0f);
   SaturationFillOptions any_side;
   any_side.min_sectors = 1;
-  EXPECT_EQ(SaturationFiller(any_side, sensor()).fill(frame.depth, frame.amplitude), 60);  // the rule decides
+  EXPECT_EQ(filler(any_side).fill(frame.depth, frame.amplitude), 60);  // the rule decides
 }
 
 TEST(SaturationFiller, NothingWithoutAmplitudeOrWhenTheRimIsNotOneFace) {
   Frame frame(cv::Rect(20, 12, 20, 14), cv::Rect(25, 15, 10, 8));
-  EXPECT_EQ(SaturationFiller(SaturationFillOptions{}, sensor()).fill(frame.depth, cv::Mat()), 0);
+  EXPECT_EQ(filler().fill(frame.depth, cv::Mat()), 0);
   // A rim that is half one face, half another 10 cm nearer, each on one side: no plane fits.
   Frame split(cv::Rect(0, 0, 30, kHeight), cv::Rect(25, 15, 10, 8));
   split.depth(cv::Rect(35, 0, 25, kHeight)).setTo(1.1f);
   SaturationFillOptions options;
   options.min_rim_share = 0.6;
-  EXPECT_EQ(SaturationFiller(options, sensor()).fill(split.depth, split.amplitude), 0);
+  EXPECT_EQ(filler(options).fill(split.depth, split.amplitude), 0);
   EXPECT_EQ(split.depth.at<float>(18, 30), 0.0f);
 }
 
 TEST(SaturationFiller, ADarkDropoutIsNotSaturated) {
   Frame frame(cv::Rect(20, 12, 20, 14), cv::Rect(25, 15, 10, 8));
   frame.amplitude(cv::Rect(25, 15, 10, 8)).setTo(20);  // too weak a return, not too strong
-  EXPECT_EQ(SaturationFiller(SaturationFillOptions{}, sensor()).fill(frame.depth, frame.amplitude), 0);
+  EXPECT_EQ(filler().fill(frame.depth, frame.amplitude), 0);
 }
 
 }  // namespace

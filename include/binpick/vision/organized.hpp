@@ -4,6 +4,7 @@
 // face's centre and long side from the RGB outline back-projected onto the
 // fitted plane (an RGB pixel is ~0.5 mm, a ToF pixel ~6.5 mm at 1.2 m).
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -50,19 +51,20 @@ class DepthSmoother {
 /// pixels, which then read no depth (but a saturated amplitude), often over
 /// most of a small box's top: the box is not found and the box it lies on
 /// looks covered. Off the specular direction the same face still reads well,
-/// as a rim around the patch. A patch whose nearest rim pixels lie on one
-/// plane turned towards the sensor (a saturating face faces it), and surround
-/// the patch, is filled from that plane.
+/// as a rim around the patch. The face is taken level with the bin floor, or
+/// square to the ray through the patch's centre (a flat face's highlight is
+/// centred where its normal points at the sensor), whichever its rim fits
+/// closer, at the distance of its nearest rim pixels; a patch whose rim shows
+/// that plane around it is filled from it.
 struct SaturationFillOptions {
   bool enabled = true;
   double saturated_amplitude = 1500.0;  ///< amplitude counts at which a pixel without depth counts as saturated
   int min_patch_px = 6;                 ///< smaller saturated patches are left to the hole filler
   int rim_px = 2;                       ///< the rim: this many pixels around the patch
-  double rim_tolerance_m = 0.012;       ///< rim pixels this near the rim's plane (or 2.5 RMS) belong to the face
+  double rim_tolerance_m = 0.012;       ///< rim pixels this near the face's plane (or 2.5 RMS) belong to it
   double min_rim_share = 0.25;          ///< share of the rim that must lie on the face
   int min_sectors = 5;                  ///< of 8 directions around the patch, how many the face's rim must cover
-  double max_tilt_deg = 25.0;           ///< the face's normal within this of the sensor ray
-  double max_rms_m = 0.015;             ///< the rim's plane must fit this well (a single frame's noise is ~1 cm)
+  double max_rms_m = 0.015;             ///< the face's rim must lie this near its plane (a single frame's noise is ~1 cm)
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -74,25 +76,27 @@ struct SaturationFillOptions {
     v.field("min_patch_px", min_patch_px, "Saturated patches of fewer pixels are left to the hole filler.",
             schema::range(1, 10000));
     v.field("rim_px", rim_px, "Width of the rim read around a patch (pixels).", schema::range(1, 5));
-    v.field("rim_tolerance_m", rim_tolerance_m, "Rim pixels this near the rim's plane, or within 2.5 times its RMS if that is more, lie on the face (m).",
+    v.field("rim_tolerance_m", rim_tolerance_m, "Rim pixels this near the face's plane (square to the ray through the patch's centre, at the rim's "
+            "median distance), or within 2.5 times their RMS if that is more, lie on the face (m).",
             schema::range(0.001, 0.1));
     v.field("min_rim_share", min_rim_share, "Share of the rim that must lie on the face.", schema::range(0.0, 1.0));
     v.field("min_sectors", min_sectors,
             "Of 8 directions around the patch, how many the face's rim must cover (a neighbour's face touches "
             "one side only).",
             schema::range(1, 8));
-    v.field("max_tilt_deg", max_tilt_deg,
-            "The face's normal must lie within this of the sensor ray: a face turned further away does not "
-            "saturate, so the rim is something else.",
-            schema::range(1.0, 90.0));
-    v.field("max_rms_m", max_rms_m, "The rim's plane must fit within this RMS (m).", schema::range(0.0005, 0.05));
+    v.field("max_rms_m", max_rms_m,
+            "The face's rim must lie within this RMS of its plane (m); a face turned away from the sensor does "
+            "not saturate, and its rim does not lie square to the ray.",
+            schema::range(0.0005, 0.05));
   }
 };
 
 class SaturationFiller {
  public:
-  SaturationFiller(const SaturationFillOptions& options, const CameraIntrinsics& depth_intrinsics)
-      : options_(options), intrinsics_(depth_intrinsics) {}
+  /// `level_normal`: the bin floor's normal in the depth sensor's frame, when the bin is known.
+  SaturationFiller(const SaturationFillOptions& options, const CameraIntrinsics& depth_intrinsics,
+                   std::optional<Eigen::Vector3d> level_normal = std::nullopt)
+      : options_(options), intrinsics_(depth_intrinsics), level_(level_normal) {}
   /// Fills CV_32FC1 metres (depth along the optical axis) in place from CV_16UC1 amplitude;
   /// returns how many pixels were filled (0 without an amplitude image of the same size).
   int fill(cv::Mat& depth_m, const cv::Mat& amplitude) const;
@@ -100,6 +104,7 @@ class SaturationFiller {
  private:
   SaturationFillOptions options_;
   CameraIntrinsics intrinsics_;
+  std::optional<Eigen::Vector3d> level_;
 };
 
 /// Fills dropouts (glossy spots, multipath) from agreeing neighbours, never across a depth edge.
