@@ -468,7 +468,8 @@ Plane PlaneFitter::fit(const OrganizedCloud& cloud, const Regions& regions, int 
     return u >= 0 && v >= 0 && u < cloud.width && v < cloud.height &&
            regions.id[static_cast<std::size_t>(cloud.index(u, v))] == region;
   };
-  const std::size_t stride = pixels.size() / static_cast<std::size_t>(options_.max_points) + 1;
+  const auto most = static_cast<std::size_t>(options_.max_points);
+  const std::size_t stride = std::max<std::size_t>(1, (pixels.size() + most - 1) / most);
   for (std::size_t k = 0; k < pixels.size(); k += stride) {
     const int i = pixels[k];
     const int u = i % cloud.width;
@@ -549,20 +550,30 @@ Face FaceOutliner::outline(const OrganizedCloud& cloud, const std::vector<int>& 
                            const SegmentationResult& segmentation) const {
   Face face;
   face.rms_m = plane.rms_m;
-  // Depth outline: every region pixel (of the largest, its border) projected onto
-  // the plane; a sampled outline misses half a pixel footprint on each side.
+  // Depth outline: every region pixel near the plane (of the largest regions, the
+  // border of those) projected onto it; a sampled outline misses half a pixel
+  // footprint on each side.
   std::vector<Eigen::Vector3d> on_plane;
   on_plane.reserve(region.size());
   // Pixels of the edge ramp (mixed pixels sliding down the box side) lie well
   // off the plane and would widen the outline and shift its centre.
   const double max_residual = options_.max_residual_rms > 0.0 ? std::max(options_.max_residual_rms * plane.rms_m, 0.003)
                                                               : std::numeric_limits<double>::infinity();
-  const std::vector<int> border = static_cast<int>(region.size()) > options_.border_only_above_px
-                                      ? border_pixels(cloud.width, cloud.height, region)
-                                      : std::vector<int>{};
-  for (const int i : border.empty() ? region : border) {
+  std::vector<int> near_plane;
+  near_plane.reserve(region.size());
+  for (const int i : region) {
+    if (std::abs(plane.distance(cloud.points[static_cast<std::size_t>(i)].cast<double>())) <= max_residual) {
+      near_plane.push_back(i);
+    }
+  }
+  // Of the largest regions, the border of what is left: the ramp is off the plane, and the
+  // pixels inside it are then the outline's.
+  if (static_cast<int>(near_plane.size()) > options_.border_only_above_px) {
+    near_plane = border_pixels(cloud.width, cloud.height, near_plane);
+  }
+  for (const int i : near_plane) {
     const Eigen::Vector3d p = cloud.points[static_cast<std::size_t>(i)].cast<double>();
-    if (std::abs(plane.distance(p)) <= max_residual) on_plane.push_back(p - plane.normal * plane.distance(p));
+    on_plane.push_back(p - plane.normal * plane.distance(p));
   }
   if (on_plane.size() < 3) {
     on_plane.clear();

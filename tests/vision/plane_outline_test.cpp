@@ -1,6 +1,7 @@
 // The face frame from an outline and the region plane fit, on point sets
 // large enough to take their fast paths (the hull pre-filter, the subsample).
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -127,12 +128,23 @@ TEST(FaceOutliner, ARegionLargerThanTheLimitIsOutlinedFromItsBorderAlike) {
   every_pixel.border_only_above_px = 1000000;
   OutlineOptions border_only = every_pixel;
   border_only.border_only_above_px = 6000;
-  const Face all = FaceOutliner(every_pixel, calibration).outline(floor.cloud, floor.regions.pixels[0], plane, {});
-  const Face border = FaceOutliner(border_only, calibration).outline(floor.cloud, floor.regions.pixels[0], plane, {});
-  EXPECT_NEAR(all.length_m, 1.194 / std::cos(5.0 * 3.14159265358979323846 / 180.0), 0.01);
-  EXPECT_NEAR(border.length_m, all.length_m, 0.002);
-  EXPECT_NEAR(border.width_m, all.width_m, 0.002);
-  EXPECT_LT((border.T_base_face.translation() - all.T_base_face.translation()).norm(), 0.002);
+  // Mixed pixels sliding down the box side: the outer two rings lie 20 mm below the plane.
+  TiltedGrid ramped = floor;
+  for (int v = 0; v < 160; ++v) {
+    for (int u = 0; u < 200; ++u) {
+      if (std::min({u, v, 199 - u, 159 - v}) < 2)
+        ramped.cloud.points[static_cast<std::size_t>(v * 200 + u)].z() -= 0.02f;
+    }
+  }
+  for (const TiltedGrid* grid : std::initializer_list<const TiltedGrid*>{&floor, &ramped}) {
+    const Face all = FaceOutliner(every_pixel, calibration).outline(grid->cloud, grid->regions.pixels[0], plane, {});
+    const Face border = FaceOutliner(border_only, calibration).outline(grid->cloud, grid->regions.pixels[0], plane, {});
+    const double inner = grid == &floor ? 1.194 : 1.170;  // the ramp is not the face's
+    EXPECT_NEAR(all.length_m, inner / std::cos(5.0 * 3.14159265358979323846 / 180.0), 0.01);
+    EXPECT_NEAR(border.length_m, all.length_m, 0.002);
+    EXPECT_NEAR(border.width_m, all.width_m, 0.002);
+    EXPECT_LT((border.T_base_face.translation() - all.T_base_face.translation()).norm(), 0.002);
+  }
 }
 
 }  // namespace
