@@ -572,8 +572,9 @@ cell:
   relook_s: 10
   # A detection with nothing to offer is checked by this many fresh captures (the robot is still out
   # of view) before EMPTY or NO_PICK is answered: one bad frame must not stop the robot with boxes
-  # in the bin. A relook after the answer stood is not checked again. A replay (sensors.source =
-  # replay) takes none: each capture would play the next recorded frame. [0 to 10]
+  # in the bin; the captures then vote between EMPTY and NO_PICK. A relook after the answer stood is
+  # not checked again (a CLEAR_OF_VIEW is). A replay, or emulated devices serving a recording, take
+  # none: each capture would play the next recorded frame. [0 to 10]
   confirm_captures: 2
   # Virtual cell only (sensors.source = sim): address of the world's vacuum line service, which
   # binpick-robot-sim --vacuum asks whether a pose holds a box (docs/rapid.md).

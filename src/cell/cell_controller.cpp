@@ -222,6 +222,11 @@ AckAnswer CellController::pick_result(std::uint32_t pick_id, robot::PickOutcome 
 
 void CellController::clear_of_view() {
   std::lock_guard lock(mutex_);
+  if (scene_ == SceneState::empty || scene_ == SceneState::no_pick) {
+    // The robot was in the bin's view (a refill, or help given): the answer is checked anew.
+    unconfirmed_ = 0;
+    streak_ = {};
+  }
   if (apply(SceneEvent::clear_of_view) && scene_ == SceneState::capturing) start_capture();
 }
 
@@ -369,7 +374,12 @@ void CellController::on_detected(std::uint64_t generation, vision::DetectionResu
     return;
   }
   ++streak_.detections;
-  if (boxes_seen_ == 0 && candidates_.empty()) ++streak_.empty;
+  if (boxes_seen_ == 0 && candidates_.empty()) {
+    ++streak_.empty;
+  } else {
+    streak_.boxes_seen = boxes_seen_;
+    streak_.candidates = candidates_;
+  }
   if (unconfirmed_ < options_.confirm_captures) {
     ++unconfirmed_;
     ++stats_.confirm_captures;
@@ -380,6 +390,11 @@ void CellController::on_detected(std::uint64_t generation, vision::DetectionResu
   }
   // The captures of the streak vote: a stray face in one frame of an empty bin does not make it NO_PICK.
   const bool empty = 2 * streak_.empty > streak_.detections;
+  if (!empty && boxes_seen_ == 0 && candidates_.empty()) {
+    // Outvoted: the answer speaks of the boxes the other captures saw.
+    boxes_seen_ = streak_.boxes_seen;
+    candidates_ = std::move(streak_.candidates);
+  }
   streak_ = {};
   if (empty) {
     boxes_seen_ = 0;

@@ -169,7 +169,10 @@ Daemon::Daemon(config::Config config, config::DaemonCommandLine command_line) : 
     return pipeline->detect(frames);
   };
   cell::CellOptions cell_options = c.cell;
-  if (c.sensors.source == "replay") cell_options.confirm_captures = 0;  // a capture plays the next recorded frame
+  // Where each capture plays the next recorded frame, another capture is another scene.
+  if (c.sensors.source == "replay" || (c.sensors.source == "emulated" && !c.sensors.emulated.recording.empty())) {
+    cell_options.confirm_captures = 0;
+  }
   p.cell = std::make_unique<cell::CellController>(cell_options, deg_to_rad(c.robot.reference_yaw_deg), *p.source,
                                                   std::move(detector), std::move(reader), *p.log);
   p.server = std::make_unique<robot::RobotServer>(c.robot, *p.cell, p.io);

@@ -55,11 +55,14 @@ void PairedFrameSource::start() {
 DepthFrame PairedFrameSource::average_with_next(DepthFrame paired, std::chrono::steady_clock::time_point deadline) {
   std::vector<DepthFrame> frames;
   frames.push_back(std::move(paired));
+  // A streaming sensor's next frame comes within a frame period; one that does not come within
+  // 250 ms (a 5 fps sensor's period and then some) is not waited for to the capture's deadline.
+  constexpr std::chrono::milliseconds kNextFrameWait{250};
   while (static_cast<int>(frames.size()) < options_.depth_frames) {
     const auto left =
         std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) break;
-    DepthGrab next = depth_->grab(left);
+    DepthGrab next = depth_->grab(std::min(left, kNextFrameWait));
     if (!next.ok()) {
       // The pair stands: fewer frames only means more noise.
       spdlog::debug("paired capture: depth frame {} of {} for the average: {}", frames.size() + 1,

@@ -366,6 +366,33 @@ TEST_F(CellControllerTest, MostCapturesSeeingAnUnreachableBoxGiveNoPick) {
   EXPECT_EQ(cell.get_pick().kind, PickAnswer::Kind::no_pick);
 }
 
+TEST_F(CellControllerTest, AnOutvotedEmptyFrameDoesNotSpeakForTheNoPick) {
+  options_.confirm_captures = 2;
+  detector_.script({[] { return detection({}, 2); }, [] { return detection({}, 2); }, [] { return detection({}, 0); }});
+  auto& cell = make_cell();
+  start_session(cell);
+  ASSERT_TRUE(wait_scene(SceneState::no_pick));
+  const PickAnswer answer = cell.get_pick();
+  EXPECT_EQ(answer.kind, PickAnswer::Kind::no_pick);
+  EXPECT_NE(answer.message.find("2 boxes seen"), std::string::npos) << answer.message;
+  EXPECT_EQ(cell.status().boxes_seen, 2);
+}
+
+// After EMPTY the robot may have stood in view (a refill): its CLEAR_OF_VIEW is checked like the first.
+TEST_F(CellControllerTest, AClearOfViewAfterEmptyIsConfirmedAgain) {
+  options_.confirm_captures = 1;
+  options_.relook_s = 0.0;
+  detector_.script({[] { return detection({}, 0); }});
+  auto& cell = make_cell();
+  start_session(cell);
+  ASSERT_TRUE(wait_scene(SceneState::empty));
+  EXPECT_EQ(source_.captures(), 2);
+  cell.clear_of_view();
+  ASSERT_TRUE(cell.wait_until([this](SceneState, PickState) { return source_.captures() == 4; }, 5s));
+  ASSERT_TRUE(wait_scene(SceneState::empty));
+  EXPECT_EQ(source_.captures(), 4);
+}
+
 TEST_F(CellControllerTest, APickResultStartsTheConfirmationsAnew) {
   options_.confirm_captures = 1;
   detector_.script({[] { return detection({candidate_at(0.0, 0.0, 0.1)}, 1); }, [] { return detection({}, 0); }});

@@ -135,7 +135,9 @@ class CellController final : public robot::CellPort {
   struct Streak {
     int detections = 0;  ///< with nothing to offer, since the last answer
     int empty = 0;       ///< of them, those that saw no box at all
-  } streak_;             ///< the vote between EMPTY and NO_PICK
+    int boxes_seen = 0;  ///< of the last that saw boxes: what a NO_PICK speaks of
+    std::vector<BoxCandidate> candidates;
+  } streak_;  ///< the vote between EMPTY and NO_PICK
   std::optional<ActivePick> active_;
   std::optional<robot::DestinationAnswer> last_destination_;  ///< repeated if the robot asks again
   std::set<std::uint32_t> issued_ids_;

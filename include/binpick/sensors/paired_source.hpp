@@ -13,12 +13,12 @@ namespace binpick::sensors {
 
 /// What the pairing counted since configure().
 struct PairingStats {
-  std::uint64_t captures = 0;  ///< capture() calls
-  std::uint64_t paired = 0;    ///< pairs returned
-  std::uint64_t stale = 0;     ///< pairs refused for their skew
-  std::uint64_t failed = 0;    ///< captures that returned no pair
-  std::uint64_t depth_frames_averaged = 0;  ///< depth frames that went into the pairs' averages
-  double last_skew_ms = 0.0;   ///< of the last pair returned
+  std::uint64_t captures = 0;               ///< capture() calls
+  std::uint64_t paired = 0;                 ///< pairs returned
+  std::uint64_t stale = 0;                  ///< pairs refused for their skew
+  std::uint64_t failed = 0;                 ///< captures that returned no pair
+  std::uint64_t depth_frames_averaged = 0;  ///< depth frames grabbed for the pairs' averages (the paired ones too)
+  double last_skew_ms = 0.0;                ///< of the last pair returned
   double max_skew_seen_ms = 0.0;
 };
 
