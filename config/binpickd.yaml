@@ -265,8 +265,14 @@ perception:
       enabled: true
       # Filter window (pixels). [3 to 15]
       diameter_px: 7
-      # Depth differences well beyond this are edges and are kept (m). [0.0005 to 0.1]
+      # Depth differences well beyond this are edges and are kept (m); with noise_factor, the most
+      # it is. [0.0005 to 0.1]
       sigma_depth_m: 0.03
+      # The depth sigma follows the frame's own noise (estimated from second differences along the
+      # rows): this many times it, at most sigma_depth_m, at least 3 mm. A single ToF frame (~13 mm
+      # at the bin) gets the 30 mm it needs; a capture averaging 4 frames (~7 mm) gets 16 mm, which
+      # keeps the 15-20 mm step of a thin box lying on another. 0: sigma_depth_m always. [0 to 10]
+      noise_factor: 2.25
       # Spatial sigma (pixels). [0.3 to 10]
       sigma_space_px: 2.5
     # Filling of depth dropouts.

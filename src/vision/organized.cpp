@@ -20,10 +20,37 @@ bool finite(const Eigen::Vector3f& v) { return !std::isnan(v.x()); }
 
 }  // namespace
 
+double estimate_depth_noise_m(const cv::Mat& depth_m) {
+  if (depth_m.empty() || depth_m.type() != CV_32FC1 || depth_m.cols < 3) return 0.0;
+  // z[u] - (z[u-1] + z[u+1]) / 2 has variance 1.5 sigma^2 on a plane seen square-on (and nearly so
+  // on a tilted one over three pixels); the median absolute value over 0.6745 is its sigma.
+  std::vector<float> residuals;
+  residuals.reserve(static_cast<std::size_t>(depth_m.rows) * static_cast<std::size_t>(depth_m.cols));
+  for (int v = 0; v < depth_m.rows; ++v) {
+    const float* row = depth_m.ptr<float>(v);
+    for (int u = 1; u + 1 < depth_m.cols; ++u) {
+      if (!(row[u - 1] > 0.0f && row[u] > 0.0f && row[u + 1] > 0.0f)) continue;
+      const float residual = std::abs(row[u] - 0.5f * (row[u - 1] + row[u + 1]));
+      if (residual < 0.05f) residuals.push_back(residual);
+    }
+  }
+  if (residuals.size() < 100) return 0.0;
+  const auto middle = residuals.begin() + static_cast<long>(residuals.size() / 2);
+  std::nth_element(residuals.begin(), middle, residuals.end());
+  return 1.4826 * static_cast<double>(*middle) / std::sqrt(1.5);
+}
+
+double DepthSmoother::sigma_depth_for(const cv::Mat& depth_m) const {
+  if (options_.noise_factor <= 0.0) return options_.sigma_depth_m;
+  const double noise = estimate_depth_noise_m(depth_m);
+  if (noise <= 0.0) return options_.sigma_depth_m;
+  return std::clamp(options_.noise_factor * noise, 0.003, options_.sigma_depth_m);
+}
+
 cv::Mat DepthSmoother::smooth(const cv::Mat& depth_m) const {
   if (!options_.enabled || depth_m.empty()) return depth_m.clone();
   cv::Mat out;
-  cv::bilateralFilter(depth_m, out, options_.diameter_px, options_.sigma_depth_m, options_.sigma_space_px);
+  cv::bilateralFilter(depth_m, out, options_.diameter_px, sigma_depth_for(depth_m), options_.sigma_space_px);
   out.setTo(0.0f, depth_m <= 0.0f);
   return out;
 }

@@ -23,23 +23,38 @@ struct DepthSmoothingOptions {
   bool enabled = true;
   int diameter_px = 7;
   double sigma_depth_m = 0.03;  ///< depth differences well beyond this are edges and are kept (ToF noise ~1 %)
+  double noise_factor = 2.25;   ///< sigma_depth = this times the frame's depth noise, at most sigma_depth_m (0 = fixed)
   double sigma_space_px = 2.5;
 
   template <class Visitor>
   void describe(Visitor& v) {
     v.field("enabled", enabled, "Smooth the depth image before normals and planes.");
     v.field("diameter_px", diameter_px, "Filter window (pixels).", schema::range(3, 15));
-    v.field("sigma_depth_m", sigma_depth_m, "Depth differences well beyond this are edges and are kept (m).",
+    v.field("sigma_depth_m", sigma_depth_m,
+            "Depth differences well beyond this are edges and are kept (m); with noise_factor, the most it is.",
             schema::range(0.0005, 0.1));
+    v.field("noise_factor", noise_factor,
+            "The depth sigma follows the frame's own noise (estimated from second differences along the rows): "
+            "this many times it, at most sigma_depth_m, at least 3 mm. A single ToF frame (~13 mm at the bin) "
+            "gets the 30 mm it needs; a capture averaging 4 frames (~7 mm) gets 16 mm, which keeps the 15-20 mm "
+            "step of a thin box lying on another. 0: sigma_depth_m always.",
+            schema::range(0.0, 10.0));
     v.field("sigma_space_px", sigma_space_px, "Spatial sigma (pixels).", schema::range(0.3, 10.0));
   }
 };
+
+/// The depth noise (1 sigma, m) of a CV_32FC1 metres image: the robust spread of the second
+/// difference along the rows over pixels with readings, steps of 5 cm and more left out
+/// (edges). 0 when too few pixels have readings.
+double estimate_depth_noise_m(const cv::Mat& depth_m);
 
 class DepthSmoother {
  public:
   explicit DepthSmoother(const DepthSmoothingOptions& options) : options_(options) {}
   /// Smooths CV_32FC1 metres; pixels without a reading stay 0.
   cv::Mat smooth(const cv::Mat& depth_m) const;
+  /// The depth sigma smooth() uses on this frame.
+  double sigma_depth_for(const cv::Mat& depth_m) const;
 
  private:
   DepthSmoothingOptions options_;
@@ -76,7 +91,8 @@ struct SaturationFillOptions {
     v.field("min_patch_px", min_patch_px, "Saturated patches of fewer pixels are left to the hole filler.",
             schema::range(1, 10000));
     v.field("rim_px", rim_px, "Width of the rim read around a patch (pixels).", schema::range(1, 5));
-    v.field("rim_tolerance_m", rim_tolerance_m, "Rim pixels this near the face's plane (square to the ray through the patch's centre, at the rim's "
+    v.field("rim_tolerance_m", rim_tolerance_m,
+            "Rim pixels this near the face's plane (square to the ray through the patch's centre, at the rim's "
             "median distance), or within 2.5 times their RMS if that is more, lie on the face (m).",
             schema::range(0.001, 0.1));
     v.field("min_rim_share", min_rim_share, "Share of the rim that must lie on the face.", schema::range(0.0, 1.0));
