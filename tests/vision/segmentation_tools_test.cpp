@@ -8,33 +8,18 @@
 #include <string>
 
 #include "segmentation_scenes.hpp"
+#include "tool_run.hpp"
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <sys/wait.h>
 
 namespace binpick::vision {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct ToolRun {
-  int exit_code = -1;
-  std::string output;  ///< stdout and stderr together
-};
-
-ToolRun run(const std::string& arguments) {
-  const std::string command = arguments + " 2>&1";
-  ToolRun result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) result.output.append(buffer, n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using testing::run;
+using testing::ToolRun;
 
 class SegmentTools : public ::testing::Test {
  protected:

@@ -1,7 +1,8 @@
 // binpick-evaluate: detections against the recording's truth.yaml: recall and
 // precision of the pickable top faces, rank 0 free, centre / normal / long-axis
 // errors, overall and per surface type. Judges DIR/<frame>.json written by
-// binpick-detect, or runs the pipeline itself.
+// binpick-detect, or runs the pipeline itself; --per-frame lists every
+// detection with the truth box it matched, to find the frames worth a look.
 
 #include <algorithm>
 #include <cstdio>
@@ -45,10 +46,30 @@ std::string stats_line(const std::string& name, const vision::ErrorStats& s) {
   return line;
 }
 
+// One line for the frame, one per detection (matches are in rank order, one per candidate).
+void print_frame(const std::string& name, const vision::FrameEvaluation& evaluation,
+                 const std::vector<BoxCandidate>& candidates) {
+  std::printf("frame %s  pickable %d  detections %d  found %d  false %d  rank-0 %s\n", name.c_str(),
+              evaluation.pickable, evaluation.detections, evaluation.true_positives, evaluation.false_positives,
+              evaluation.rank0_free ? "free" : "NOT FREE");
+  for (std::size_t k = 0; k < evaluation.matches.size() && k < candidates.size(); ++k) {
+    const vision::FaceMatch& match = evaluation.matches[k];
+    const Eigen::Vector3d at_mm = 1000.0 * candidates[k].T_base_face.translation();
+    // A match that is not a true positive is a second detection of the box or a box not pickable.
+    const char* verdict = match.box_id < 0 ? "no box" : (match.pickable ? "found" : "dup/unpickable");
+    std::printf(
+        "  rank %2d  box %3d %-14s centre %6.2f mm  normal %5.2f deg  axis %5.2f deg  at %.0f %.0f %.0f mm"
+        "  face %.0f x %.0f mm\n",
+        match.rank, match.box_id, verdict, match.centre_error_mm, match.normal_error_deg, match.axis_error_deg,
+        at_mm.x(), at_mm.y(), at_mm.z(), 1000.0 * candidates[k].face_length_m, 1000.0 * candidates[k].face_width_m);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string recording_path, detections_dir, profile, config_path, json_path;
+  bool per_frame = false;
   po::options_description flags(
       "Usage: binpick-evaluate RECORDING [--detections DIR | --profile paper|fast] [--config FILE] [--json OUT]\n"
       "Compares detections with truth.yaml (pickable top faces, rank 0, pose errors per surface type)");
@@ -57,7 +78,9 @@ int main(int argc, char** argv) {
       "judge DIR/<frame>.json from binpick-detect instead of running the pipeline")(
       "profile", po::value(&profile), "paper or fast (default: perception.profile of --config, else fast)")(
       "config", po::value(&config_path), "binpickd YAML configuration")("json", po::value(&json_path),
-                                                                        "also write the summary as JSON");
+                                                                        "also write the summary as JSON")(
+      "per-frame", po::bool_switch(&per_frame),
+      "print each frame's counts and each detection: rank, matched truth box, errors, position");
   po::options_description hidden;
   hidden.add_options()("recording", po::value(&recording_path));
   po::variables_map vm;
@@ -97,8 +120,10 @@ int main(int argc, char** argv) {
         text << in.rdbuf();
         candidates = vision::candidates_from_detection_json(text.str(), file.string());
       }
-      summary.add(vision::evaluate_frame(candidates, *frame.truth));
+      const vision::FrameEvaluation evaluation = vision::evaluate_frame(candidates, *frame.truth);
+      summary.add(evaluation);
       ++judged;
+      if (per_frame) print_frame(names[k], evaluation, candidates);
       if (interactive) std::cerr << "\rbinpick-evaluate: " << (k + 1) << "/" << names.size() << std::flush;
     }
     if (interactive) std::cerr << '\n';

@@ -1,0 +1,89 @@
+// binpick-detect and binpick-evaluate from the command line on a simulator
+// recording: the files they write, what --per-frame lists, the errors they name.
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "tool_run.hpp"
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <unistd.h>
+
+namespace binpick::vision {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::run;
+using testing::ToolRun;
+
+std::string tool(const std::string& name) { return std::string(BINPICK_BIN_DIR) + "/" + name; }
+
+class DetectionTools : public ::testing::Test {
+ protected:
+  // One recording of two frames of one box, made once for the suite.
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("binpick_detection_tools_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    const ToolRun sim =
+        run(tool("binpick-sim") + " --scene single --seed 5 --frames 2 --out " + (root_ / "rec").string());
+    ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  static fs::path root_;
+};
+fs::path DetectionTools::root_;
+
+TEST_F(DetectionTools, DetectWritesJsonAndOverlayPerFrameThatEvaluateJudges) {
+  const fs::path out = root_ / "detections";
+  const ToolRun detect = run(tool("binpick-detect") + " " + (root_ / "rec").string() + " --all --out " + out.string());
+  ASSERT_EQ(detect.exit_code, 0) << detect.output;
+  for (const std::string frame : {"000000", "000001"}) {
+    std::ifstream in(out / (frame + ".json"));
+    ASSERT_TRUE(in) << frame;
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["format"], "binpick-detections/1");
+    EXPECT_GE(j["detections"].size(), 1u) << frame;
+    const cv::Mat overlay = cv::imread((out / (frame + ".png")).string());
+    EXPECT_FALSE(overlay.empty()) << frame;
+  }
+  const fs::path summary = root_ / "summary.json";
+  const ToolRun evaluate = run(tool("binpick-evaluate") + " " + (root_ / "rec").string() + " --detections " +
+                               out.string() + " --per-frame --json " + summary.string());
+  ASSERT_EQ(evaluate.exit_code, 0) << evaluate.output;
+  // The single box is found in both frames, as rank 0, within a few millimetres.
+  EXPECT_NE(evaluate.output.find("frame 000000  pickable 1  detections "), std::string::npos) << evaluate.output;
+  EXPECT_NE(evaluate.output.find("frame 000001  pickable 1  detections "), std::string::npos) << evaluate.output;
+  EXPECT_NE(evaluate.output.find("rank  0  box   1 found"), std::string::npos) << evaluate.output;
+  EXPECT_EQ(evaluate.output.find("NOT FREE"), std::string::npos) << evaluate.output;
+  std::ifstream in(summary);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["frames"], 2);
+  EXPECT_EQ(j["pickable"], 2);
+  EXPECT_DOUBLE_EQ(j["recall"].get<double>(), 1.0);
+  EXPECT_LT(j["overall"]["centre_mean_mm"].get<double>(), 5.0);
+}
+
+TEST_F(DetectionTools, ErrorsNameTheFileAndTheFlag) {
+  const ToolRun missing =
+      run(tool("binpick-detect") + " " + (root_ / "nowhere").string() + " --out " + (root_ / "x").string());
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.output.find((root_ / "nowhere").string()), std::string::npos) << missing.output;
+  const ToolRun both = run(tool("binpick-detect") + " " + (root_ / "rec").string() + " --all --frame 000000 --out " +
+                           (root_ / "x").string());
+  EXPECT_NE(both.exit_code, 0);
+  EXPECT_NE(both.output.find("--frame and --all"), std::string::npos) << both.output;
+  // Judging a folder without the detections names the file it could not read.
+  fs::create_directories(root_ / "empty");
+  const ToolRun judge =
+      run(tool("binpick-evaluate") + " " + (root_ / "rec").string() + " --detections " + (root_ / "empty").string());
+  EXPECT_EQ(judge.exit_code, 1);
+  EXPECT_NE(judge.output.find((root_ / "empty" / "000000.json").string()), std::string::npos) << judge.output;
+}
+
+}  // namespace
+}  // namespace binpick::vision
