@@ -447,6 +447,12 @@ perception:
       # one this far below shows through a hole in it: both are left out of the refit and counted in
       # the face's raised and sunken shares (m). About three times the ToF noise. [0.015 to 0.5]
       raised_height_m: 0.03
+      # When fewer than 3 sides snap, the dominant edge direction in the image around the face
+      # (gradients modulo 90 deg) is compared with the rectangle's: this far off or more, the fit is
+      # tried again with the rectangle turned to it, and kept when 3 or more sides snap. The depth
+      # outline of a small, nearly square face (13 x 9 ToF pixels) can lie 20-30 deg off the box,
+      # beyond the sides' own turn (max_slope_deg) (deg; 0 = never). [0 to 45]
+      reorient_min_deg: 6
   # 3D localization of the paper profile (PCL chain, HDBSCAN, RANSAC, Mean Shift).
   paper:
     # Voxel grid downsampling.

@@ -5,15 +5,20 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
 
 namespace binpick::vision {
 
 namespace {
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegToRad = kPi / 180.0;
 
 /// Bilinear B, G, R at a sub-pixel position; false outside the image.
 bool colour_at(const cv::Mat& bgr, const cv::Point2d& uv, std::array<float, 3>& out) {
@@ -262,6 +267,103 @@ bool EdgeFitter::face_goes_on(const OrganizedCloud& cloud, const Eigen::Vector3d
 
 EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude,
                               const cv::Mat& bgr) const {
+  const Face unfitted = face;
+  const EdgeFitReport first = fit_once(face, cloud, amplitude, bgr);
+  if (first.sides_snapped >= 3 || options_.reorient_min_deg <= 0.0 || !options_.enabled || bgr.empty()) return first;
+  const std::optional<double> turn = image_edge_direction(unfitted, bgr);
+  if (!turn || std::abs(*turn) < options_.reorient_min_deg * kDegToRad) return first;
+  Face turned = unfitted;
+  const Eigen::Matrix3d axes = unfitted.T_base_face.linear();
+  turned.T_base_face.linear() = Eigen::AngleAxisd(*turn, axes.col(2)).toRotationMatrix() * axes;
+  EdgeFitReport second = fit_once(turned, cloud, amplitude, bgr);
+  if (second.sides_snapped < 3) return first;
+  second.turned_deg = *turn / kDegToRad;
+  face = std::move(turned);
+  return second;
+}
+
+std::optional<double> EdgeFitter::image_edge_direction(const Face& face, const cv::Mat& bgr) const {
+  if (bgr.empty() || face.length_m <= 0.0 || face.width_m <= 0.0) return std::nullopt;
+  const Eigen::Matrix3d axes = face.T_base_face.linear();
+  const Eigen::Vector3d centre = face.T_base_face.translation();
+  // The face's rectangle grown by the side search, as an image polygon.
+  std::vector<cv::Point> polygon;
+  for (const auto& [su, sv] : {std::pair{1.0, 1.0}, {-1.0, 1.0}, {-1.0, -1.0}, {1.0, -1.0}}) {
+    const Eigen::Vector3d corner = centre + axes.col(0) * su * (face.length_m / 2.0 + options_.search_m) +
+                                   axes.col(1) * sv * (face.width_m / 2.0 + options_.search_m);
+    cv::Point2d uv;
+    if (!to_pixel(corner, uv)) return std::nullopt;
+    polygon.emplace_back(static_cast<int>(std::lround(uv.x)), static_cast<int>(std::lround(uv.y)));
+  }
+  const cv::Rect box = cv::boundingRect(polygon) & cv::Rect(0, 0, bgr.cols, bgr.rows);
+  if (box.width < 8 || box.height < 8) return std::nullopt;
+  cv::Mat grey, gx, gy;
+  cv::cvtColor(bgr(box), grey, cv::COLOR_BGR2GRAY);
+  cv::Sobel(grey, gx, CV_32F, 1, 0);
+  cv::Sobel(grey, gy, CV_32F, 0, 1);
+  cv::Mat mask = cv::Mat::zeros(box.size(), CV_8UC1);
+  for (auto& p : polygon) p -= box.tl();
+  cv::fillConvexPoly(mask, polygon, cv::Scalar(255));
+  // Gradient directions modulo 90 deg (a rectangle's two edge families fall together), weighted by
+  // strength up to a cap so that one strong print mark does not outweigh the box's edges.
+  constexpr int kBins = 180;  // half a degree each
+  constexpr float kMinStrength = 40.0f, kCap = 400.0f;
+  std::array<double, kBins> histogram{};
+  double total = 0.0;
+  for (int v = 0; v < box.height; ++v) {
+    const float* x = gx.ptr<float>(v);
+    const float* y = gy.ptr<float>(v);
+    const std::uint8_t* inside = mask.ptr<std::uint8_t>(v);
+    for (int u = 0; u < box.width; ++u) {
+      if (inside[u] == 0) continue;
+      const float magnitude = std::hypot(x[u], y[u]);
+      if (magnitude < kMinStrength) continue;
+      double angle = std::atan2(static_cast<double>(y[u]), static_cast<double>(x[u]));  // -pi..pi
+      angle = std::fmod(angle + 4.0 * kPi, kPi / 2.0);                                  // 0..pi/2
+      const int bin = std::min(kBins - 1, static_cast<int>(angle / (kPi / 2.0) * kBins));
+      const double weight = std::min(magnitude, kCap);
+      histogram[static_cast<std::size_t>(bin)] += weight;
+      total += weight;
+    }
+  }
+  if (total <= 0.0) return std::nullopt;
+  // The peak of the histogram smoothed over +-2 deg (circularly: 0 and 90 deg are one direction).
+  int peak = 0;
+  double peak_weight = 0.0;
+  for (int bin = 0; bin < kBins; ++bin) {
+    double sum = 0.0;
+    for (int d = -4; d <= 4; ++d) sum += histogram[static_cast<std::size_t>((bin + d + kBins) % kBins)];
+    if (sum > peak_weight) {
+      peak_weight = sum;
+      peak = bin;
+    }
+  }
+  // A clear direction holds well over its uniform share (9 of 180 bins: 5 %).
+  if (peak_weight < 0.15 * total) return std::nullopt;
+  // The gradient direction in the image, as an edge direction on the face's plane: two pixels
+  // along the edge through the face's centre, back-projected.
+  const double gradient_angle = (peak + 0.5) * (kPi / 2.0) / kBins;
+  cv::Point2d centre_px;
+  if (!to_pixel(centre, centre_px)) return std::nullopt;
+  const double reach_px = 40.0;
+  const std::vector<cv::Point2f> pixels{
+      cv::Point2f(static_cast<float>(centre_px.x), static_cast<float>(centre_px.y)),
+      cv::Point2f(static_cast<float>(centre_px.x - reach_px * std::sin(gradient_angle)),
+                  static_cast<float>(centre_px.y + reach_px * std::cos(gradient_angle)))};
+  Plane plane;
+  plane.normal = axes.col(2);
+  plane.centroid = centre;
+  std::vector<Eigen::Vector3d> on_plane;
+  if (!back_project_onto_plane(calibration_.rgb, T_rgb_base_, pixels, plane, on_plane)) return std::nullopt;
+  const Eigen::Vector3d edge = on_plane[1] - on_plane[0];
+  double turn = std::atan2(edge.dot(axes.col(1)), edge.dot(axes.col(0)));
+  // Modulo 90 deg into [-45, 45) deg.
+  turn = std::fmod(turn + 4.0 * kPi + kPi / 4.0, kPi / 2.0) - kPi / 4.0;
+  return turn;
+}
+
+EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude,
+                                   const cv::Mat& bgr) const {
   EdgeFitReport report;
   if (!options_.enabled || bgr.empty() || face.length_m <= 0.0 || face.width_m <= 0.0) return report;
   const Eigen::Matrix3d axes = face.T_base_face.linear();

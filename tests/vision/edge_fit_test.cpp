@@ -75,6 +75,39 @@ TEST(EdgeFit, MovesAnOffsetDepthRectangleOntoTheBoxEdges) {
   EXPECT_EQ(face.mask_rgb_polygon.size(), 4U);
 }
 
+// A nearly square face whose depth outline lies 25 deg off the box: the sides, which turn at
+// most max_slope_deg, find no edges, and the rectangle is turned to the image's edges.
+TEST(EdgeFit, ARectangleFarOffTheBoxIsTurnedToTheImagesEdges) {
+  testing::SceneOptions options;
+  options.depth_noise_m = 0.004;
+  const Scene scene = render_scene("small box", {flat_box(1, 0.02, 0.01, 30.0, {0.085, 0.058, 0.1})}, options);
+  const SceneBox& box = scene.boxes.front();
+  const OrganizedCloud cloud = cloud_of(scene);
+  const Face rough = rough_face(box, {0.002, -0.002}, 0.004, 25.0);
+
+  const EdgeFitter fitter({}, scene.calibration);
+  const std::optional<double> turn = fitter.image_edge_direction(rough, scene.frames.rgb.bgr);
+  ASSERT_TRUE(turn.has_value());
+  EXPECT_NEAR(rad_to_deg(*turn), -25.0, 1.5);
+  Face face = rough;
+  const EdgeFitReport report = fitter.fit(face, cloud, cv::Mat(), scene.frames.rgb.bgr);
+  EXPECT_GE(report.sides_snapped, 3);
+  EXPECT_NEAR(report.turned_deg, -25.0, 1.5);
+  EXPECT_TRUE(face.rgb_outline);
+  EXPECT_LT(axis_error_deg(face, box), 1.0);
+  EXPECT_LT((face.T_base_face.translation() - true_centre(box)).head<2>().norm(), 0.002);
+
+  // Without the turn the fit keeps the rectangle off the box.
+  EdgeFitOptions no_turn;
+  no_turn.reorient_min_deg = 0.0;
+  Face unturned = rough;
+  const EdgeFitReport plain =
+      EdgeFitter(no_turn, scene.calibration).fit(unturned, cloud, cv::Mat(), scene.frames.rgb.bgr);
+  EXPECT_LT(plain.sides_snapped, 3);
+  EXPECT_EQ(plain.turned_deg, 0.0);
+  EXPECT_GT(axis_error_deg(unturned, box), 15.0);
+}
+
 TEST(EdgeFit, WithoutAnImageTheFaceIsLeftAsItIs) {
   const Scene scene = render_scene("one box", {flat_box(1, 0.0, 0.0, 0.0, {0.18, 0.12, 0.1})});
   const OrganizedCloud cloud = cloud_of(scene);

@@ -41,6 +41,7 @@ struct EdgeFitOptions {
   double inward_check_m = 0.007;      ///< a side moved further inside the depth rectangle must leave depth off the face
   double inward_tolerance_m = 0.006;  ///< depth behind such a side this near the face's plane is still the face
   double raised_height_m = 0.030;     ///< depth this far above / below the face inside it is not the face
+  double reorient_min_deg = 6.0;      ///< with < 3 sides snapped, image edges this far off turn the rectangle
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -102,6 +103,13 @@ struct EdgeFitOptions {
             "through a hole in it: both are left out of the refit and counted in the face's raised and sunken "
             "shares (m). About three times the ToF noise.",
             schema::range(0.015, 0.5));
+    v.field("reorient_min_deg", reorient_min_deg,
+            "When fewer than 3 sides snap, the dominant edge direction in the image around the face (gradients "
+            "modulo 90 deg) is compared with the rectangle's: this far off or more, the fit is tried again with "
+            "the rectangle turned to it, and kept when 3 or more sides snap. The depth outline of a small, nearly "
+            "square face (13 x 9 ToF pixels) can lie 20-30 deg off the box, beyond the sides' own turn "
+            "(max_slope_deg) (deg; 0 = never).",
+            schema::range(0.0, 45.0));
   }
 };
 
@@ -114,6 +122,7 @@ struct EdgeFitReport {
   int side_bands_skipped = 0;    ///< sides moved inwards from the foot of a visible box side to the top edge
   int inward_lines_refused = 0;  ///< inner lines not taken: the depth behind them was still the face
   int raised_points = 0;         ///< depth points inside the rectangle well above the face, left out of the refit
+  double turned_deg = 0.0;       ///< the rectangle was turned this much to the image's edge direction first
 };
 
 class EdgeFitter {
@@ -123,10 +132,15 @@ class EdgeFitter {
   /// unsmoothed depth (smoothing pulls pixels near an edge towards the floor); `amplitude` (CV_16UC1, may be
   /// empty) weights each point by its signal, since ToF noise grows as 1/sqrt(amplitude).
   EdgeFitReport fit(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude, const cv::Mat& bgr) const;
+  /// The angle (rad, in [-pi/4, pi/4)) from the face's x axis to the dominant direction of the image's
+  /// edges over the face and search_m around it, on the face's plane; nullopt without a clear one.
+  std::optional<double> image_edge_direction(const Face& face, const cv::Mat& bgr) const;
   /// Share of the face's outline against surfaces higher than it (read in `cloud` just outside).
   double higher_border(const Face& face, const OrganizedCloud& cloud) const;
 
  private:
+  /// One fit of the rectangle as it stands.
+  EdgeFitReport fit_once(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude, const cv::Mat& bgr) const;
   /// How far outside the edge through `edge_point` the box's side shows, on the face's plane, when the
   /// box stands on the bin floor (m; <= 0 when the side faces away from the camera). 0 without a bin.
   double visible_side_band(const Eigen::Vector3d& edge_point, const Eigen::Vector3d& normal,
