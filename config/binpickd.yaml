@@ -391,6 +391,13 @@ perception:
       # A seam may cross the face's axes this obliquely: the axes of a face of several boxes come
       # from its depth outline and are a degree or two off (deg). [0 to 10]
       max_slope_deg: 3
+      # Along each sample line, the strong grey changes (min_valley or more from one millimetre to
+      # the next) within this distance either side of a seam candidate are counted (m). [0 to 0.1]
+      pattern_window_m: 0.015
+      # A seam candidate whose median line has more such changes than this lies in the bars of a
+      # barcode or a print pattern, not in the gap between two boxes (which has a few: into the gap
+      # and out of it), and is not cut. [0 to 1000]
+      max_pattern_changes: 8
     # Face rectangles snapped to the box edges in the RGB image, plane refitted inside.
     edge_fit:
       # Snap each face rectangle to the box edges in the RGB image and refit its plane.

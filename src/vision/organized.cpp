@@ -716,6 +716,21 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
       if (valley >= options_.min_valley) valleys[static_cast<std::size_t>(line * steps + at)] = valley;
     }
   }
+  // Strong grey changes (at least min_valley from one sample to the next) along each line, as
+  // prefix counts: a seam between two boxes has a few near it, the bars of a barcode or a print
+  // pattern many.
+  std::vector<int> changes(static_cast<std::size_t>((steps + 1) * kLines), 0);
+  for (int line = 0; line < kLines; ++line) {
+    const double* row = &profile[static_cast<std::size_t>(line * steps)];
+    int* count = &changes[static_cast<std::size_t>(line * (steps + 1))];
+    for (int at = 0; at < steps; ++at) {
+      const bool strong = at + 1 < steps && row[at] >= 0.0 && row[at + 1] >= 0.0 &&
+                          std::abs(row[at + 1] - row[at]) >= options_.min_valley;
+      count[at + 1] = count[at] + (strong ? 1 : 0);
+    }
+  }
+  const int window = static_cast<int>(std::lround(options_.pattern_window_m / kStep));
+  std::array<int, kLines> near_changes{};
   bool found = false;
   strength = 0.0;
   std::array<int, kLines> shift{};
@@ -732,16 +747,21 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
         if (at - offset < 0 || at + offset >= steps) continue;
         const double valley = valleys[static_cast<std::size_t>(line * steps + at)];
         if (valley != not_a_valley) {
+          near_changes[static_cast<std::size_t>(seen)] =
+              changes[static_cast<std::size_t>(line * (steps + 1) + std::min(steps, at + window + 1))] -
+              changes[static_cast<std::size_t>(line * (steps + 1) + std::max(0, at - window))];
           ++seen;
           depth_sum += valley;
         }
       }
-      if (seen < options_.min_span_share * kLines) continue;
-      if (depth_sum / seen > strength) {
-        strength = depth_sum / seen;
-        position = -along / 2.0 + (k + 0.5) * kStep;
-        found = true;
-      }
+      if (seen < options_.min_span_share * kLines || depth_sum / seen <= strength) continue;
+      // The median line's count of strong changes near the seam.
+      const auto middle = near_changes.begin() + seen / 2;
+      std::nth_element(near_changes.begin(), middle, near_changes.begin() + seen);
+      if (*middle > options_.max_pattern_changes) continue;
+      strength = depth_sum / seen;
+      position = -along / 2.0 + (k + 0.5) * kStep;
+      found = true;
     }
   }
   return found;

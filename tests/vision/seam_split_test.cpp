@@ -1,10 +1,12 @@
 // SeamSplitter: one depth face over two boxes of the same height is cut along
 // the dark seam between them, also when the face's axes (from a coarse depth
-// outline) cross the seam a few degrees obliquely.
+// outline) cross the seam a few degrees obliquely, and not along the bars of a
+// barcode printed across one box.
 #include <cmath>
 
 #include "synthetic_scene.hpp"
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "binpick/vision/organized.hpp"
 
@@ -77,6 +79,51 @@ TEST(SeamSplit, LeavesASingleBoxWhole) {
   face.length_m = 0.250;
   face.width_m = 0.150;
   EXPECT_EQ(SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
+}
+
+}  // namespace
+}  // namespace binpick::vision
+
+namespace binpick::vision {
+namespace {
+
+/// Paints dark bars across the face (running along its y axis) at the x offsets (m) and widths given,
+/// as a barcode across the box: polygons of the bars' corners projected into the colour image.
+void paint_bars(Scene& scene, const Face& face, const std::vector<std::pair<double, double>>& bars) {
+  const Transform T_rgb_base = rgb_from_base(scene.calibration);
+  const Eigen::Vector3d x = face.T_base_face.linear().col(0);
+  const Eigen::Vector3d y = face.T_base_face.linear().col(1);
+  const Eigen::Vector3d c = face.T_base_face.translation();
+  for (const auto& [at, width] : bars) {
+    std::vector<cv::Point> corners;
+    for (const auto& [dx, dy] : {std::pair{0.0, -0.45}, {1.0, -0.45}, {1.0, 0.45}, {0.0, 0.45}}) {
+      Eigen::Vector2d uv;
+      ASSERT_TRUE(
+          project_to_rgb(scene.calibration.rgb, T_rgb_base, c + x * (at + dx * width) + y * (dy * face.width_m), uv));
+      corners.emplace_back(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+    }
+    cv::fillConvexPoly(scene.frames.rgb.bgr, corners, cv::Scalar(20, 20, 20));
+  }
+}
+
+TEST(SeamSplit, ADarkBarAmongTheBarsOfABarcodeIsNoSeam) {
+  Scene scene = render_scene("one box", {flat_box(1, 0.0, 0.0, 10.0, {0.250, 0.150, 0.100})});
+  Face face = merged_face(scene, 0.0);
+  face.length_m = 0.250;
+  face.width_m = 0.150;
+  // One dark line of 1.5 mm across the box is cut as a seam would be ...
+  Scene one_line = scene;
+  one_line.frames.rgb.bgr = scene.frames.rgb.bgr.clone();
+  paint_bars(one_line, face, {{0.010, 0.0015}});
+  EXPECT_EQ(SeamSplitter({}, one_line.calibration).split(face, one_line.frames.rgb.bgr).size(), 2U);
+  // ... but among the bars of a barcode (0.8 mm bars every 3.5 mm over 40 mm) it is a print pattern.
+  std::vector<std::pair<double, double>> barcode{{0.010, 0.0015}};
+  for (int bar = 0; bar < 12; ++bar) barcode.emplace_back(-0.0105 + 0.0035 * bar, 0.0008);
+  paint_bars(scene, face, barcode);
+  EXPECT_EQ(SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
+  SeamSplitOptions no_pattern_check;
+  no_pattern_check.max_pattern_changes = 1000;
+  EXPECT_EQ(SeamSplitter(no_pattern_check, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 2U);
 }
 
 }  // namespace

@@ -79,7 +79,7 @@ struct SaturationFillOptions {
   double rim_tolerance_m = 0.012;       ///< rim pixels this near the face's plane (or 2.5 RMS) belong to it
   double min_rim_share = 0.25;          ///< share of the rim that must lie on the face
   int min_sectors = 5;                  ///< of 8 directions around the patch, how many the face's rim must cover
-  double max_rms_m = 0.015;             ///< the face's rim must lie this near its plane (a single frame's noise is ~1 cm)
+  double max_rms_m = 0.015;  ///< the face's rim must lie this near its plane (a single frame's noise is ~1 cm)
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -248,12 +248,14 @@ struct SegmentMergeOptions {
 /// across the whole face. A face is cut where such a valley is found.
 struct SeamSplitOptions {
   bool enabled = true;
-  double min_valley = 18.0;        ///< grey levels the seam is darker than both sides
-  double valley_offset_m = 0.003;  ///< the sides are sampled this far from the seam
-  double min_span_share = 0.8;     ///< share of the lines across the face on which the valley is seen
-  double min_part_m = 0.05;        ///< each part must be at least this long
-  int max_cuts = 4;                ///< most cuts per face
-  double max_slope_deg = 3.0;      ///< the seam may cross the face's axes this obliquely
+  double min_valley = 18.0;         ///< grey levels the seam is darker than both sides
+  double valley_offset_m = 0.003;   ///< the sides are sampled this far from the seam
+  double min_span_share = 0.8;      ///< share of the lines across the face on which the valley is seen
+  double min_part_m = 0.05;         ///< each part must be at least this long
+  int max_cuts = 4;                 ///< most cuts per face
+  double max_slope_deg = 3.0;       ///< the seam may cross the face's axes this obliquely
+  double pattern_window_m = 0.015;  ///< strong grey changes this near a seam candidate are counted
+  int max_pattern_changes = 8;      ///< more than this (median line): a barcode or print pattern, not a seam
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -269,6 +271,15 @@ struct SeamSplitOptions {
             "A seam may cross the face's axes this obliquely: the axes of a face of several boxes come from its "
             "depth outline and are a degree or two off (deg).",
             schema::range(0.0, 10.0));
+    v.field("pattern_window_m", pattern_window_m,
+            "Along each sample line, the strong grey changes (min_valley or more from one millimetre to the "
+            "next) within this distance either side of a seam candidate are counted (m).",
+            schema::range(0.0, 0.1));
+    v.field("max_pattern_changes", max_pattern_changes,
+            "A seam candidate whose median line has more such changes than this lies in the bars of a barcode "
+            "or a print pattern, not in the gap between two boxes (which has a few: into the gap and out of "
+            "it), and is not cut.",
+            schema::range(0, 1000));
   }
 };
 
