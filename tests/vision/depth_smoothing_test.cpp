@@ -39,8 +39,9 @@ TEST(EstimateDepthNoise, ZeroWithoutEnoughReadings) {
 }
 
 TEST(DepthSmoother, SigmaFollowsTheNoiseWithinItsBounds) {
-  const DepthSmoother adaptive(DepthSmoothingOptions{});  // 2.25 x noise, 3 mm .. 30 mm
-  EXPECT_NEAR(adaptive.sigma_depth_for(noisy_plane(0.007, 3)), 2.25 * 0.007, 0.002);
+  const DepthSmoothingOptions defaults;  // noise_factor x noise, 3 mm .. 30 mm
+  const DepthSmoother adaptive(defaults);
+  EXPECT_NEAR(adaptive.sigma_depth_for(noisy_plane(0.007, 3)), defaults.noise_factor * 0.007, 0.002);
   EXPECT_DOUBLE_EQ(adaptive.sigma_depth_for(noisy_plane(0.02, 3)), 0.03);
   EXPECT_DOUBLE_EQ(adaptive.sigma_depth_for(noisy_plane(0.0002, 3)), 0.003);
   EXPECT_DOUBLE_EQ(adaptive.sigma_depth_for(cv::Mat(172, 224, CV_32FC1, cv::Scalar(0.0f))), 0.03);
@@ -52,7 +53,8 @@ TEST(DepthSmoother, SigmaFollowsTheNoiseWithinItsBounds) {
 
 // A thin box's 18 mm step on a box below, in a frame of 7 mm noise: the fixed 30 mm sigma
 // spreads the step into a ramp (about 7 mm between the pixels either side), the adaptive one
-// (about 16 mm) keeps 11 mm of it there, more than the 8 mm a pixel may lie off its region's plane.
+// (about 13 mm) keeps more than 10 mm of it there: more than the 8 mm a pixel may lie off its
+// region's plane.
 TEST(DepthSmoother, TheAdaptiveSigmaKeepsAThinBoxsStep) {
   std::mt19937 random(11);
   std::normal_distribution<float> noise(0.0f, 0.007f);

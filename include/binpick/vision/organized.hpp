@@ -23,7 +23,7 @@ struct DepthSmoothingOptions {
   bool enabled = true;
   int diameter_px = 7;
   double sigma_depth_m = 0.03;  ///< depth differences well beyond this are edges and are kept (ToF noise ~1 %)
-  double noise_factor = 2.25;   ///< sigma_depth = this times the frame's depth noise, at most sigma_depth_m (0 = fixed)
+  double noise_factor = 1.8;    ///< sigma_depth = this times the frame's depth noise, at most sigma_depth_m (0 = fixed)
   double sigma_space_px = 2.5;
 
   template <class Visitor>
@@ -35,9 +35,10 @@ struct DepthSmoothingOptions {
             schema::range(0.0005, 0.1));
     v.field("noise_factor", noise_factor,
             "The depth sigma follows the frame's own noise (estimated from second differences along the rows): "
-            "this many times it, at most sigma_depth_m, at least 3 mm. A single ToF frame (~13 mm at the bin) "
-            "gets the 30 mm it needs; a capture averaging 4 frames (~7 mm) gets 16 mm, which keeps the 15-20 mm "
-            "step of a thin box lying on another. 0: sigma_depth_m always.",
+            "this many times it, at most sigma_depth_m, at least 3 mm. A single ToF frame (~13 mm at the bin and "
+            "more at the walls) gets about the 30 mm it needs; a capture averaging 4 frames (~7 mm) gets 13 mm, "
+            "which keeps the 20 mm step of a thin box lying on another (2.25: 16 mm, still merged some). 0: "
+            "sigma_depth_m always.",
             schema::range(0.0, 10.0));
     v.field("sigma_space_px", sigma_space_px, "Spatial sigma (pixels).", schema::range(0.3, 10.0));
   }
