@@ -461,6 +461,10 @@ perception:
       # outline of a small, nearly square face (13 x 9 ToF pixels) can lie 20-30 deg off the box,
       # beyond the sides' own turn (max_slope_deg) (deg; 0 = never). [0 to 45]
       reorient_min_deg: 6
+      # Only faces up to this long are turned: a longer face's depth outline spans enough pixels to
+      # set its axis, and reading the image around a large face (the bin floor) costs milliseconds
+      # (m). [0 to 2]
+      reorient_max_length_m: 0.2
   # 3D localization of the paper profile (PCL chain, HDBSCAN, RANSAC, Mean Shift).
   paper:
     # Voxel grid downsampling.

@@ -269,7 +269,10 @@ EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv:
                               const cv::Mat& bgr) const {
   const Face unfitted = face;
   const EdgeFitReport first = fit_once(face, cloud, amplitude, bgr);
-  if (first.sides_snapped >= 3 || options_.reorient_min_deg <= 0.0 || !options_.enabled || bgr.empty()) return first;
+  if (first.sides_snapped >= 3 || options_.reorient_min_deg <= 0.0 || !options_.enabled || bgr.empty() ||
+      unfitted.length_m > options_.reorient_max_length_m) {
+    return first;
+  }
   const std::optional<double> turn = image_edge_direction(unfitted, bgr);
   if (!turn || std::abs(*turn) < options_.reorient_min_deg * kDegToRad) return first;
   Face turned = unfitted;

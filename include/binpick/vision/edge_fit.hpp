@@ -42,6 +42,7 @@ struct EdgeFitOptions {
   double inward_tolerance_m = 0.006;  ///< depth behind such a side this near the face's plane is still the face
   double raised_height_m = 0.030;     ///< depth this far above / below the face inside it is not the face
   double reorient_min_deg = 6.0;      ///< with < 3 sides snapped, image edges this far off turn the rectangle
+  double reorient_max_length_m = 0.2;  ///< longer faces are not turned: their depth outline sets the axis well
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -110,6 +111,10 @@ struct EdgeFitOptions {
             "square face (13 x 9 ToF pixels) can lie 20-30 deg off the box, beyond the sides' own turn "
             "(max_slope_deg) (deg; 0 = never).",
             schema::range(0.0, 45.0));
+    v.field("reorient_max_length_m", reorient_max_length_m,
+            "Only faces up to this long are turned: a longer face's depth outline spans enough pixels to set its "
+            "axis, and reading the image around a large face (the bin floor) costs milliseconds (m).",
+            schema::range(0.0, 2.0));
   }
 };
 
