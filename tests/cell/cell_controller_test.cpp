@@ -4,6 +4,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <future>
 
 #include <gtest/gtest.h>
@@ -146,6 +147,18 @@ class CellControllerTest : public ::testing::Test {
   void start_session(CellController& cell, std::uint32_t session = 1) {
     cell.session_started(session, "IRB1200");
     cell.clear_of_view();
+  }
+
+  // A session whose captures offer nothing and see these many boxes each, two of them confirming
+  // the first: the vote between EMPTY and NO_PICK.
+  CellController& start_voting(const std::vector<int>& boxes_seen_per_capture) {
+    options_.confirm_captures = 2;
+    std::deque<std::function<vision::DetectionResult()>> steps;
+    for (const int seen : boxes_seen_per_capture) steps.emplace_back([seen] { return detection({}, seen); });
+    detector_.script(std::move(steps));
+    auto& cell = make_cell();
+    start_session(cell);
+    return cell;
   }
 
   // Three picks offered at the one place the detector reports, all missed: the place is set aside.
@@ -348,29 +361,20 @@ TEST_F(CellControllerTest, AnEmptyBinIsAnsweredAfterTheConfirmingCaptures) {
 
 // An empty bin whose last confirming frame shows one stray face: the captures vote, EMPTY.
 TEST_F(CellControllerTest, TheConfirmingCapturesVoteBetweenEmptyAndNoPick) {
-  options_.confirm_captures = 2;
-  detector_.script({[] { return detection({}, 0); }, [] { return detection({}, 0); }, [] { return detection({}, 1); }});
-  auto& cell = make_cell();
-  start_session(cell);
+  auto& cell = start_voting({0, 0, 1});
   ASSERT_TRUE(wait_scene(SceneState::empty));
   EXPECT_EQ(cell.get_pick().kind, PickAnswer::Kind::empty);
   EXPECT_EQ(cell.status().boxes_seen, 0);
 }
 
 TEST_F(CellControllerTest, MostCapturesSeeingAnUnreachableBoxGiveNoPick) {
-  options_.confirm_captures = 2;
-  detector_.script({[] { return detection({}, 1); }, [] { return detection({}, 0); }, [] { return detection({}, 1); }});
-  auto& cell = make_cell();
-  start_session(cell);
+  auto& cell = start_voting({1, 0, 1});
   ASSERT_TRUE(wait_scene(SceneState::no_pick));
   EXPECT_EQ(cell.get_pick().kind, PickAnswer::Kind::no_pick);
 }
 
 TEST_F(CellControllerTest, AnOutvotedEmptyFrameDoesNotSpeakForTheNoPick) {
-  options_.confirm_captures = 2;
-  detector_.script({[] { return detection({}, 2); }, [] { return detection({}, 2); }, [] { return detection({}, 0); }});
-  auto& cell = make_cell();
-  start_session(cell);
+  auto& cell = start_voting({2, 2, 0});
   ASSERT_TRUE(wait_scene(SceneState::no_pick));
   const PickAnswer answer = cell.get_pick();
   EXPECT_EQ(answer.kind, PickAnswer::Kind::no_pick);
