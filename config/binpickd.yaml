@@ -270,9 +270,9 @@ perception:
       sigma_depth_m: 0.03
       # The depth sigma follows the frame's own noise (estimated from second differences along the
       # rows): this many times it, at most sigma_depth_m, at least 3 mm. A single ToF frame (~13 mm
-      # at the bin and more at the walls) gets about the 30 mm it needs; a capture averaging 4
-      # frames (~7 mm) gets 13 mm, which keeps the 20 mm step of a thin box lying on another (2.25:
-      # 16 mm, still merged some). 0: sigma_depth_m always. [0 to 10]
+      # at the bin) gets about 24 mm; a capture averaging 4 frames (~7 mm) gets 13 mm, which keeps
+      # the 20 mm step of a thin box lying on another (at 2.25, 16 mm, some still merged). 0:
+      # sigma_depth_m always. [0 to 10]
       noise_factor: 1.8
       # Spatial sigma (pixels). [0.3 to 10]
       sigma_space_px: 2.5

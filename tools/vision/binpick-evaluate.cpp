@@ -71,7 +71,8 @@ int main(int argc, char** argv) {
   std::string recording_path, detections_dir, profile, config_path, json_path;
   bool per_frame = false;
   po::options_description flags(
-      "Usage: binpick-evaluate RECORDING [--detections DIR | --profile paper|fast] [--config FILE] [--json OUT]\n"
+      "Usage: binpick-evaluate RECORDING [--detections DIR | --profile paper|fast] [--config FILE] [--json OUT] "
+      "[--per-frame]\n"
       "Compares detections with truth.yaml (pickable top faces, rank 0, pose errors per surface type)");
   flags.add_options()("help,h", "this text")(
       "detections", po::value(&detections_dir),
