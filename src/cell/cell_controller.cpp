@@ -86,8 +86,7 @@ void CellController::session_started(std::uint32_t session_id, const std::string
   last_destination_.reset();
   apply(PickEvent::session_started);
   ++generation_;
-  unconfirmed_ = 0;
-  streak_ = {};
+  forget_confirmation();
   places_.clear();
   apply(SceneEvent::session_started);
 }
@@ -214,8 +213,7 @@ AckAnswer CellController::pick_result(std::uint32_t pick_id, robot::PickOutcome 
     spdlog::warn("cell: pick {} {}", pick_id, name);
   }
   ++generation_;
-  unconfirmed_ = 0;
-  streak_ = {};
+  forget_confirmation();
   apply(SceneEvent::scene_changed);
   return AckAnswer::ack();
 }
@@ -224,8 +222,7 @@ void CellController::clear_of_view() {
   std::lock_guard lock(mutex_);
   if (scene_ == SceneState::empty || scene_ == SceneState::no_pick) {
     // The robot was in the bin's view (a refill, or help given): the answer is checked anew.
-    unconfirmed_ = 0;
-    streak_ = {};
+    forget_confirmation();
   }
   if (apply(SceneEvent::clear_of_view) && scene_ == SceneState::capturing) start_capture();
 }
@@ -356,6 +353,12 @@ void CellController::schedule_retry() {
   });
 }
 
+// mutex_ held.
+void CellController::forget_confirmation() {
+  unconfirmed_ = 0;
+  streak_ = {};
+}
+
 void CellController::on_detected(std::uint64_t generation, vision::DetectionResult result) {
   if (generation != generation_ || scene_ != SceneState::detecting) return;
   ++stats_.detections;
@@ -368,8 +371,7 @@ void CellController::on_detected(std::uint64_t generation, vision::DetectionResu
   spdlog::info("cell: detection {:.1f} ms: {} boxes seen, {} offerable ({})", last_detection_ms_, boxes_seen_,
                offer.size(), result.termination);
   if (!offer.empty()) {
-    unconfirmed_ = 0;
-    streak_ = {};
+    forget_confirmation();
     apply(SceneEvent::detected_pickable);
     return;
   }

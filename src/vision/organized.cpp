@@ -14,7 +14,8 @@ namespace binpick::vision {
 
 namespace {
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegToRad = kPi / 180.0;
 
 bool finite(const Eigen::Vector3f& v) { return !std::isnan(v.x()); }
 
@@ -142,8 +143,7 @@ int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
         const float z = depth_m.at<float>(box.y + v, box.x + u);
         if (!grown.at<std::uint8_t>(v, u) || inside.at<std::uint8_t>(v, u) || !(z > 0.0f)) continue;
         const double angle = std::atan2(box.y + v - centre.y, box.x + u - centre.x);
-        const int sector =
-            static_cast<int>(std::floor((angle + 3.14159265358979323846) / (3.14159265358979323846 / 4.0))) % 8;
+        const int sector = static_cast<int>(std::floor((angle + kPi) / (kPi / 4.0))) % 8;
         rim.push_back({intrinsics_.unproject({box.x + u, box.y + v}), static_cast<double>(z), sector});
       }
     }

@@ -96,6 +96,8 @@ class CellController final : public robot::CellPort {
   void start_capture();
   void on_captured(std::uint64_t generation, CaptureResult capture);
   void on_detected(std::uint64_t generation, vision::DetectionResult result);
+  /// Starts the EMPTY / NO_PICK confirmation afresh: the scene changed, or the robot was in view.
+  void forget_confirmation();
   void on_detection_failed(std::uint64_t generation, const std::string& why);
   void on_capture_failed(const std::string& why);
   /// Captures again after cell.sensor_retry_s, unless the scene went stale meanwhile.
