@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # binpick-demo exits 0 only when the world's bin is empty, whatever the robot
 # was told: a robot that stops after one pick leaves boxes behind (exit 1); a
-# single box picked empties the bin (exit 0). Usage: demo_exit_status.sh BIN_DIR
+# single box picked empties the bin (exit 0). Without --work-dir the demo works
+# in a temporary folder: removed after an emptied bin, kept (and named) after
+# one left with boxes. Usage: demo_exit_status.sh BIN_DIR
 set -uo pipefail
 bin=$1
 work=$(mktemp -d)
@@ -11,8 +13,18 @@ fail() { echo "FAIL: $*"; cat "$work/out" "$work/err"; exit 1; }
 run() {
   local name=$1 want=$2
   shift 2
-  "$bin/binpick-demo" --time-scale 0 --timeout 300 --work-dir "$work/$name" "$@" >"$work/out" 2>"$work/err"
+  local temp="$work/tmp-$name"
+  mkdir -p "$temp"
+  TMPDIR="$temp" "$bin/binpick-demo" --time-scale 0 --timeout 300 "$@" >"$work/out" 2>"$work/err"
   local status=$?
+  local kept
+  kept=$(find "$temp" -mindepth 1 -maxdepth 1 -name 'binpick-demo-*')
+  if [ "$status" -eq 0 ]; then
+    [ -z "$kept" ] || fail "$name: exit 0 but the temporary folder $kept is left"
+  else
+    [ -f "$kept/binpickd.log" ] || fail "$name: exit $status but no kept folder with the daemon log in $temp"
+    grep -qF "kept in $kept" "$work/err" || fail "$name: the kept folder $kept is not named on stderr"
+  fi
   local summary
   summary=$(grep '^SUMMARY ' "$work/out" | cut -c9-) || fail "$name: no SUMMARY line"
   local left

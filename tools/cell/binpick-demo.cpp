@@ -430,10 +430,7 @@ json campaign_summary(const std::vector<BinResult>& bins, double elapsed_s) {
 
 // One bin, or a campaign of `bins` bins with seeds seed .. seed+bins-1. Exits 0 only when every bin
 // was emptied and every handoff log is intact.
-int run(const DemoOptions& options, int bins) {
-  const fs::path work = options.work_directory.empty()
-                            ? fs::temp_directory_path() / ("binpick-demo-" + std::to_string(::getpid()))
-                            : options.work_directory;
+int run_bins(const DemoOptions& options, int bins, const fs::path& work) {
   if (bins == 1) {
     const BinResult bin = run_bin(options, work);
     if (bin.summary.is_null()) return 1;
@@ -460,6 +457,21 @@ int run(const DemoOptions& options, int bins) {
   const json campaign = campaign_summary(results, elapsed);
   std::printf("CAMPAIGN %s\n", campaign.dump().c_str());
   return campaign["bins_emptied"].get<int>() == bins && campaign["handoff_intact"].get<bool>() ? 0 : 1;
+}
+
+// Without --work-dir the run works in a temporary folder: removed when every bin was emptied, kept
+// (and named) when not, so the daemon log and the handoff log of a failure can be read.
+int run(const DemoOptions& options, int bins) {
+  if (!options.work_directory.empty()) return run_bins(options, bins, options.work_directory);
+  const fs::path work = fs::temp_directory_path() / ("binpick-demo-" + std::to_string(::getpid()));
+  const int code = run_bins(options, bins, work);
+  if (code == 0) {
+    std::error_code ignored;
+    fs::remove_all(work, ignored);
+  } else {
+    std::fprintf(stderr, "binpick-demo: the logs of this run are kept in %s\n", work.c_str());
+  }
+  return code;
 }
 
 }  // namespace
@@ -492,7 +504,8 @@ int main(int argc, char** argv) {
     ("time-scale", po::value(&options.time_scale)->default_value(0.02), "robot motion time factor (1 = a real ~3 s cycle)")
     ("profile", po::value(&options.profile)->default_value("fast"), "perception profile: fast or paper")
     ("surface", po::value(&options.surface)->default_value("mixed"), "box surfaces: none, minimal, high, glossy, mixed")
-    ("work-dir", po::value(&work), "folder for the config, the daemon log and the handoff log (default: a temp folder)")
+    ("work-dir", po::value(&work), "folder for the config, the daemon log and the handoff log, kept (default: a temporary folder, removed after a "
+     "run that empties every bin)")
     ("timeout", po::value(&options.timeout_s)->default_value(600.0), "give up on a bin after this many seconds")
     ("arrangement", po::value(&options.arrangement)->default_value("cluttered"),
      "scene: single, adjacent, stacked, tilted or cluttered")
