@@ -259,6 +259,11 @@ perception:
       # The face's rim must lie within this RMS of its plane (m); a face turned away from the sensor
       # does not saturate, and its rim does not lie square to the ray. [0.0005 to 0.05]
       max_rms_m: 0.015
+      # Fill at the nearest level the rim holds in min_sectors directions and min_rim_share of its
+      # pixels (within rim_tolerance_m, or twice the frame's noise), not at the rim's median: around
+      # a small glossy face lying on a larger box the rim also sees the box below, and the median
+      # lies between the two.
+      nearest_level: true
     # Edge-preserving depth smoothing.
     smoothing:
       # Smooth the depth image before normals and planes.

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <deque>
 #include <limits>
+#include <optional>
 
 #include "parallel.hpp"
 #include <opencv2/imgproc.hpp>
@@ -78,14 +79,24 @@ struct RimPlane {
 /// face's edges, which read farther. The nearest tenth lies about 1.3 sigma of the range noise in
 /// front of the face, so the first set reaches a tolerance and a half behind it; then what lies
 /// within the tolerance (or 2.5 RMS, for noisy single frames) of the median, three times.
+/// Each rim pixel's distance along `normal` (the plane n.X = distance it lies on).
+std::vector<double> distances_along(const std::vector<RimPixel>& rim, const Eigen::Vector3d& normal) {
+  std::vector<double> along(rim.size());
+  for (std::size_t k = 0; k < rim.size(); ++k) along[k] = normal.dot(rim[k].ray) * rim[k].z;
+  return along;
+}
+
+/// The nearest tenth of the distances.
+double nearest_tenth(std::vector<double> along) {
+  std::nth_element(along.begin(), along.begin() + static_cast<long>(along.size() / 10), along.end());
+  return along[along.size() / 10];
+}
+
 RimPlane fit_rim(const std::vector<RimPixel>& rim, const Eigen::Vector3d& normal, double tolerance_m) {
   RimPlane plane;
   plane.normal = normal;
-  std::vector<double> along(rim.size());
-  for (std::size_t k = 0; k < rim.size(); ++k) along[k] = normal.dot(rim[k].ray) * rim[k].z;
-  std::vector<double> sorted = along;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 10), sorted.end());
-  const double nearest = sorted[sorted.size() / 10];
+  const std::vector<double> along = distances_along(rim, normal);
+  const double nearest = nearest_tenth(along);
   plane.on_face.resize(rim.size());
   for (std::size_t k = 0; k < rim.size(); ++k) plane.on_face[k] = along[k] <= nearest + 2.5 * tolerance_m;
   for (int round = 0; round < 3; ++round) {
@@ -109,6 +120,41 @@ RimPlane fit_rim(const std::vector<RimPixel>& rim, const Eigen::Vector3d& normal
   return plane;
 }
 
+/// The nearest level the rim holds all round, along `normal`: from the rim's nearest tenth, the
+/// median of what lies within `window_m` of the level, until it settles (a flat-kernel mode
+/// search). None when that level holds less than `min_share` of the rim or fewer than
+/// `min_sectors` of its 8 directions: the nearest surface is then a neighbour on one side.
+std::optional<double> nearest_rim_level(const std::vector<RimPixel>& rim, const Eigen::Vector3d& normal,
+                                        double window_m, double min_share, int min_sectors) {
+  const std::vector<double> along = distances_along(rim, normal);
+  double level = nearest_tenth(along);
+  std::vector<double> near;
+  for (int round = 0; round < 20; ++round) {
+    near.clear();
+    for (const double d : along) {
+      if (std::abs(d - level) <= window_m) near.push_back(d);
+    }
+    if (near.size() < 4) return std::nullopt;
+    const auto middle = near.begin() + static_cast<long>(near.size() / 2);
+    std::nth_element(near.begin(), middle, near.end());
+    const bool settled = std::abs(*middle - level) < 1e-4;
+    level = *middle;
+    if (settled) break;
+  }
+  std::array<bool, 8> sectors{};
+  std::size_t members = 0;
+  for (std::size_t k = 0; k < rim.size(); ++k) {
+    if (std::abs(along[k] - level) > window_m) continue;
+    ++members;
+    sectors[static_cast<std::size_t>(rim[k].sector)] = true;
+  }
+  if (static_cast<double>(members) < min_share * static_cast<double>(rim.size()) ||
+      std::count(sectors.begin(), sectors.end(), true) < min_sectors) {
+    return std::nullopt;
+  }
+  return level;
+}
+
 }  // namespace
 
 int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
@@ -124,6 +170,11 @@ int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
   const cv::Mat rim_kernel =
       cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * options_.rim_px + 1, 2 * options_.rim_px + 1));
   int filled = 0;
+  // The window of the nearest-level search: the rim's tolerance, or twice the frame's own noise
+  // (a single frame's is ~13 mm), read before any patch is filled.
+  const double level_window_m = options_.nearest_level && count > 1
+                                    ? std::max(options_.rim_tolerance_m, 2.0 * estimate_depth_noise_m(depth_m))
+                                    : 0.0;
   for (int patch = 1; patch < count; ++patch) {
     if (stats.at<int>(patch, cv::CC_STAT_AREA) < options_.min_patch_px) continue;
     // Work in the patch's bounding box grown by the rim.
@@ -165,6 +216,11 @@ int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
         std::count(sectors.begin(), sectors.end(), true) < options_.min_sectors || face.rms > options_.max_rms_m ||
         face.distance <= 0.0) {
       continue;
+    }
+    if (options_.nearest_level) {
+      const std::optional<double> nearest =
+          nearest_rim_level(rim, face.normal, level_window_m, options_.min_rim_share, options_.min_sectors);
+      if (nearest) face.distance = *nearest;
     }
     for (int v = 0; v < box.height; ++v) {
       for (int u = 0; u < box.width; ++u) {

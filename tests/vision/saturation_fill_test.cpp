@@ -59,6 +59,25 @@ TEST(SaturationFiller, WithoutTheBinTheFaceIsSquareToThePatchsCentralRay) {
   EXPECT_NEAR(frame.depth.at<float>(12, 39), 1.0f, 0.02f);
 }
 
+TEST(SaturationFiller, ASmallGlossyTopOnABoxIsFilledAtItsOwnLevelNotTheBoxBelow) {
+  // A small top 1.0 m away, saturated but for a one-pixel ring, lies on a larger box 25 mm lower:
+  // half the two-pixel rim sees the box below, so the rim's median is that box's level.
+  Frame frame(cv::Rect(22, 14, 14, 10), cv::Rect(23, 15, 12, 8));
+  cv::Mat lower = frame.depth(cv::Rect(10, 5, 40, 30));
+  lower.setTo(1.025f, lower > 1.1f);
+  cv::Mat noise(frame.depth.size(), CV_32FC1);
+  cv::RNG(7).fill(noise, cv::RNG::NORMAL, 0.0, 0.003);
+  frame.depth += noise;
+  frame.depth(cv::Rect(23, 15, 12, 8)).setTo(0.0f);
+  cv::Mat by_median = frame.depth.clone();
+  EXPECT_EQ(filler().fill(frame.depth, frame.amplitude), 12 * 8);
+  EXPECT_NEAR(frame.depth.at<float>(19, 29), 1.0f, 0.002f);
+  SaturationFillOptions median;
+  median.nearest_level = false;
+  EXPECT_EQ(filler(median).fill(by_median, frame.amplitude), 12 * 8);
+  EXPECT_GT(by_median.at<float>(19, 29), 1.015f);  // what the option is for
+}
+
 TEST(SaturationFiller, APatchBesideAHigherFaceOnOneSideIsLeftAlone) {
   // A patch on the floor beside a box: the nearest rim pixels are the box's edge, on one side only.
   // Filling from them would raise a phantom face over the floor; the patch is left to the hole filler.

@@ -79,7 +79,8 @@ struct SaturationFillOptions {
   double rim_tolerance_m = 0.012;       ///< rim pixels this near the face's plane (or 2.5 RMS) belong to it
   double min_rim_share = 0.25;          ///< share of the rim that must lie on the face
   int min_sectors = 5;                  ///< of 8 directions around the patch, how many the face's rim must cover
-  double max_rms_m = 0.015;  ///< the face's rim must lie this near its plane (a single frame's noise is ~1 cm)
+  double max_rms_m = 0.015;   ///< the face's rim must lie this near its plane (a single frame's noise is ~1 cm)
+  bool nearest_level = true;  ///< fill at the rim's nearest level, not its median (a small face on a box)
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -104,6 +105,10 @@ struct SaturationFillOptions {
             "The face's rim must lie within this RMS of its plane (m); a face turned away from the sensor does "
             "not saturate, and its rim does not lie square to the ray.",
             schema::range(0.0005, 0.05));
+    v.field("nearest_level", nearest_level,
+            "Fill at the nearest level the rim holds in min_sectors directions and min_rim_share of its pixels "
+            "(within rim_tolerance_m, or twice the frame's noise), not at the rim's median: around a small glossy "
+            "face lying on a larger box the rim also sees the box below, and the median lies between the two.");
   }
 };
 
