@@ -1,7 +1,7 @@
 // SeamSplitter: one depth face over two boxes of the same height is cut along
 // the dark seam between them, also when the face's axes (from a coarse depth
-// outline) cross the seam a few degrees obliquely, and not along the bars of a
-// barcode printed across one box.
+// outline) cross the seam a few degrees obliquely or dark print hides part of
+// it, and not along the bars of a barcode printed across one box.
 #include <cmath>
 
 #include "synthetic_scene.hpp"
@@ -66,9 +66,12 @@ TEST(SeamSplit, FindsASeamThatCrossesTheFaceAxesObliquely) {
   const Face face = merged_face(scene, 2.5);
   SeamSplitOptions straight_only;
   straight_only.max_slope_deg = 0.0;
-  // Square to the face's axes the seam drifts 4 mm across the face: too far to be seen on enough lines.
+  straight_only.min_span_share = 0.8;
+  // Square to the face's axes the seam drifts 4 mm across the face: too far to be seen on 80 % of the lines.
   EXPECT_EQ(SeamSplitter(straight_only, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
-  const std::vector<Face> parts = SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr);
+  SeamSplitOptions oblique = straight_only;
+  oblique.max_slope_deg = SeamSplitOptions{}.max_slope_deg;
+  const std::vector<Face> parts = SeamSplitter(oblique, scene.calibration).split(face, scene.frames.rgb.bgr);
   ASSERT_EQ(parts.size(), 2U);
   for (const Face& part : parts) EXPECT_LT(distance_to_nearest_box_centre(part, scene), 0.004);
 }
@@ -88,15 +91,18 @@ namespace binpick::vision {
 namespace {
 
 /// Paints dark bars across the face (running along its y axis) at the x offsets (m) and widths given,
-/// as a barcode across the box: polygons of the bars' corners projected into the colour image.
-void paint_bars(Scene& scene, const Face& face, const std::vector<std::pair<double, double>>& bars) {
+/// as a barcode across the box: polygons of the bars' corners projected into the colour image. The
+/// bars reach from `across.first` to `across.second` of the face's width, both from its centre.
+void paint_bars(Scene& scene, const Face& face, const std::vector<std::pair<double, double>>& bars,
+                std::pair<double, double> across = {-0.45, 0.45}) {
   const Transform T_rgb_base = rgb_from_base(scene.calibration);
   const Eigen::Vector3d x = face.T_base_face.linear().col(0);
   const Eigen::Vector3d y = face.T_base_face.linear().col(1);
   const Eigen::Vector3d c = face.T_base_face.translation();
   for (const auto& [at, width] : bars) {
     std::vector<cv::Point> corners;
-    for (const auto& [dx, dy] : {std::pair{0.0, -0.45}, {1.0, -0.45}, {1.0, 0.45}, {0.0, 0.45}}) {
+    for (const auto& [dx, dy] :
+         {std::pair{0.0, across.first}, {1.0, across.first}, {1.0, across.second}, {0.0, across.second}}) {
       Eigen::Vector2d uv;
       ASSERT_TRUE(
           project_to_rgb(scene.calibration.rgb, T_rgb_base, c + x * (at + dx * width) + y * (dy * face.width_m), uv));
@@ -104,6 +110,20 @@ void paint_bars(Scene& scene, const Face& face, const std::vector<std::pair<doub
     }
     cv::fillConvexPoly(scene.frames.rgb.bgr, corners, cv::Scalar(20, 20, 20));
   }
+}
+
+TEST(SeamSplit, ASeamUnderDarkPrintOverAThirdOfItsLengthIsStillCut) {
+  // Print runs over the edge of one box into the next: a dark block 30 mm wide over the seam, across
+  // 30 % of the face, hides it from 5 of the 15 sample lines.
+  Scene scene = touching_pair(15.0);
+  const Face face = merged_face(scene, 0.0);
+  paint_bars(scene, face, {{-0.015, 0.030}}, {-0.45, -0.15});
+  const std::vector<Face> parts = SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr);
+  ASSERT_EQ(parts.size(), 2U);
+  for (const Face& part : parts) EXPECT_LT(distance_to_nearest_box_centre(part, scene), 0.003);
+  SeamSplitOptions whole_span;
+  whole_span.min_span_share = 0.8;
+  EXPECT_EQ(SeamSplitter(whole_span, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
 }
 
 TEST(SeamSplit, ADarkBarAmongTheBarsOfABarcodeIsNoSeam) {
