@@ -551,6 +551,10 @@ perception:
     wall_clearance_m: 0.01
     # Steepest face normal, from vertical, that is offered (deg). [0 to 90]
     max_tilt_deg: 35
+    # Free faces tilted less than this from level are offered before steeper ones, whatever their
+    # height: a leaning box's face is often a part of its top (the rest lost at its lower edge) and
+    # its normal is the least certain; 0 = height alone decides (deg). [0 to 90]
+    level_first_deg: 15
     # Faces lower than this above the bin floor are the floor (m). [0 to 0.5]
     min_box_height_m: 0.01
     # Planes longer than this are not a box face (m). [0.05 to 5]

@@ -53,7 +53,9 @@ RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
   struct Ranked {
     BoxCandidate candidate;
     double height;
+    bool leaning;
   };
+  const double cos_level = std::cos(options_.level_first_deg * kDegToRad);
   std::vector<Ranked> ranked;
   std::vector<Ranked> last_resort;
   for (std::size_t k = 0; k < faces.size(); ++k) {
@@ -152,7 +154,8 @@ RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
     candidate.free = free;
     candidate.layer = 0;
     candidate.mask_rgb_polygon = face.mask_rgb_polygon;
-    (hidden ? last_resort : ranked).push_back({std::move(candidate), centre.z()});
+    const bool leaning = options_.level_first_deg > 0.0 && normal.z() < cos_level;
+    (hidden ? last_resort : ranked).push_back({std::move(candidate), centre.z(), leaning});
   }
   // A face against higher surfaces may be the visible part of a box under another one; it is
   // offered only when nothing else is, so that the bin is still emptied when it is not.
@@ -160,6 +163,7 @@ RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
   const double tolerance = std::max(options_.height_tolerance_m, 1e-6);
   std::stable_sort(ranked.begin(), ranked.end(), [&](const Ranked& a, const Ranked& b) {
     if (a.candidate.free != b.candidate.free) return a.candidate.free;
+    if (a.leaning != b.leaning) return !a.leaning;
     const double level_a = std::floor(a.height / tolerance);
     const double level_b = std::floor(b.height / tolerance);
     if (level_a != level_b) return level_a > level_b;

@@ -1,4 +1,4 @@
-// Pick ranking rules: free first, then highest, then most confident; the cup
+// Pick ranking rules: free first, then level, then highest, then most confident; the cup
 // must fit with margin, stay clear of the walls, and the face must not be too tilted.
 
 #include "binpick/vision/ranking.hpp"
@@ -54,6 +54,19 @@ TEST(PickRanker, HigherFirstThenMoreConfident) {
   EXPECT_NEAR(s.candidates[0].T_base_face.translation().z(), 0.20, 1e-9);
   // 0.100 and 0.104 are equally high (10 mm tolerance): confidence decides.
   EXPECT_NEAR(s.candidates[1].confidence, 0.99, 1e-9);
+}
+
+TEST(PickRanker, LevelFacesBeforeALeaningOneHigherUp) {
+  // A box leaning at 25 deg reaches higher than the flat box beside it; the flat one goes first.
+  const std::vector<Face> faces{face(-0.12, 0.0, 0.10, 0.1, 0.08), face(0.12, 0.0, 0.16, 0.1, 0.08, 0.9, 25.0)};
+  const RankingSummary s = PickRanker(RankingOptions{}, bin()).rank(faces);
+  ASSERT_EQ(s.candidates.size(), 2u);
+  EXPECT_NEAR(s.candidates[0].T_base_face.translation().z(), 0.10, 1e-9);
+  RankingOptions height_alone;
+  height_alone.level_first_deg = 0.0;
+  const RankingSummary by_height = PickRanker(height_alone, bin()).rank(faces);
+  ASSERT_EQ(by_height.candidates.size(), 2u);
+  EXPECT_NEAR(by_height.candidates[0].T_base_face.translation().z(), 0.16, 1e-9);
 }
 
 TEST(PickRanker, FiltersTheCupCannotUse) {

@@ -21,6 +21,7 @@ struct RankingOptions {
   double cup_margin_m = 0.005;         ///< the cup must sit this far inside the face's edges
   double wall_clearance_m = 0.010;     ///< the cup must stay this far from the bin's inner walls
   double max_tilt_deg = 35.0;          ///< steepest face the tool is sent to
+  double level_first_deg = 15.0;       ///< free faces tilted less than this go before steeper ones (0 = off)
   double min_box_height_m = 0.010;     ///< faces lower above the bin floor are the floor
   double max_face_size_m = 0.700;      ///< larger planes are the floor or the cell, not a box
   double stack_threshold_m = 0.015;    ///< a face this far above another one's plane rests on it
@@ -42,6 +43,11 @@ struct RankingOptions {
     v.field("wall_clearance_m", wall_clearance_m, "The cup stays at least this far from the bin walls (m).",
             schema::range(0.0, 0.2));
     v.field("max_tilt_deg", max_tilt_deg, "Steepest face normal, from vertical, that is offered (deg).",
+            schema::range(0.0, 90.0));
+    v.field("level_first_deg", level_first_deg,
+            "Free faces tilted less than this from level are offered before steeper ones, whatever their height: "
+            "a leaning box's face is often a part of its top (the rest lost at its lower edge) and its normal "
+            "is the least certain; 0 = height alone decides (deg).",
             schema::range(0.0, 90.0));
     v.field("min_box_height_m", min_box_height_m, "Faces lower than this above the bin floor are the floor (m).",
             schema::range(0.0, 0.5));
