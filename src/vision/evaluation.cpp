@@ -89,6 +89,9 @@ FrameEvaluation evaluate_frame(const std::vector<BoxCandidate>& detections, cons
     out.matches.push_back(match);
   }
   if (detections.empty()) out.rank0_free = out.pickable == 0;
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    if (pickable[k] && !taken[k]) out.missed.push_back(truth.boxes[k].id);
+  }
   return out;
 }
 

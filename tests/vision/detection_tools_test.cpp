@@ -1,5 +1,6 @@
 // binpick-detect and binpick-evaluate from the command line on a simulator
-// recording: the files they write, what --per-frame lists, the errors they name.
+// recording: the files they write, what --per-frame lists (the boxes missed
+// too), the errors they name.
 
 #include <filesystem>
 #include <fstream>
@@ -66,6 +67,23 @@ TEST_F(DetectionTools, DetectWritesJsonAndOverlayPerFrameThatEvaluateJudges) {
   EXPECT_EQ(j["pickable"], 2);
   EXPECT_DOUBLE_EQ(j["recall"].get<double>(), 1.0);
   EXPECT_LT(j["overall"]["centre_mean_mm"].get<double>(), 5.0);
+  EXPECT_EQ(evaluate.output.find("missed"), std::string::npos) << evaluate.output;
+  // With the detections taken out, --per-frame names the box each frame missed.
+  const fs::path none = root_ / "no-detections";
+  fs::create_directories(none);
+  for (const std::string frame : {"000000", "000001"}) {
+    std::ifstream detected(out / (frame + ".json"));
+    auto emptied = nlohmann::json::parse(detected);
+    emptied["detections"] = nlohmann::json::array();
+    std::ofstream(none / (frame + ".json")) << emptied.dump();
+  }
+  const ToolRun blind = run(tool("binpick-evaluate") + " " + (root_ / "rec").string() + " --detections " +
+                            none.string() + " --per-frame");
+  ASSERT_EQ(blind.exit_code, 0) << blind.output;
+  EXPECT_NE(blind.output.find("frame 000000  pickable 1  detections 0  found 0  false 0  rank-0 NOT FREE\n"
+                              "  missed   box   1\n"),
+            std::string::npos)
+      << blind.output;
 }
 
 TEST_F(DetectionTools, ErrorsNameTheFileAndTheFlag) {

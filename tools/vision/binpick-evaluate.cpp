@@ -2,7 +2,8 @@
 // precision of the pickable top faces, rank 0 free, centre / normal / long-axis
 // errors, overall and per surface type. Judges DIR/<frame>.json written by
 // binpick-detect, or runs the pipeline itself; --per-frame lists every
-// detection with the truth box it matched, to find the frames worth a look.
+// detection with the truth box it matched and every pickable box missed, to
+// find the frames worth a look.
 
 #include <algorithm>
 #include <cstdio>
@@ -63,6 +64,7 @@ void print_frame(const std::string& name, const vision::FrameEvaluation& evaluat
         match.rank, match.box_id, verdict, match.centre_error_mm, match.normal_error_deg, match.axis_error_deg,
         at_mm.x(), at_mm.y(), at_mm.z(), 1000.0 * candidates[k].face_length_m, 1000.0 * candidates[k].face_width_m);
   }
+  for (const int id : evaluation.missed) std::printf("  missed   box %3d\n", id);
 }
 
 }  // namespace
@@ -81,7 +83,8 @@ int main(int argc, char** argv) {
       "config", po::value(&config_path), "binpickd YAML configuration")("json", po::value(&json_path),
                                                                         "also write the summary as JSON")(
       "per-frame", po::bool_switch(&per_frame),
-      "print each frame's counts and each detection: rank, matched truth box, errors, position");
+      "print each frame's counts, each detection (rank, matched truth box, errors, position) and each "
+      "pickable box missed");
   po::options_description hidden;
   hidden.add_options()("recording", po::value(&recording_path));
   po::variables_map vm;

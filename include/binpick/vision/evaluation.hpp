@@ -42,6 +42,7 @@ struct FrameEvaluation {
   int false_positives = 0;  ///< unmatched, duplicate or not pickable
   bool rank0_free = true;   ///< rank 0 is a pickable box (true when nothing is detected and nothing is pickable)
   std::vector<FaceMatch> matches;
+  std::vector<int> missed;  ///< ids of the pickable boxes no detection matched
 };
 
 FrameEvaluation evaluate_frame(const std::vector<BoxCandidate>& detections, const recording::FrameTruth& truth,
