@@ -389,9 +389,10 @@ perception:
       # The seam's sides are sampled this far from it (m). [0.0005 to 0.05]
       valley_offset_m: 0.003
       # Share of the lines across the face on which the seam must be seen: print running over the
-      # gap between two boxes (a dark patch, a label's edge) hides it from some lines. 0.5 starts
-      # cutting single printed boxes. [0.1 to 1]
-      min_span_share: 0.6
+      # gap between two boxes (a dark patch, a label's edge) hides it from some lines. 0.6 cuts the
+      # L left of a box's top around a box lying on its corner, along that box's edge; 0.5 cuts
+      # single printed boxes. [0.1 to 1]
+      min_span_share: 0.65
       # Each part of a cut face is at least this long (m). [0.005 to 1]
       min_part_m: 0.05
       # Most cuts made in one face. [0 to 20]

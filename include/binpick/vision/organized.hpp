@@ -255,7 +255,7 @@ struct SeamSplitOptions {
   bool enabled = true;
   double min_valley = 18.0;         ///< grey levels the seam is darker than both sides
   double valley_offset_m = 0.003;   ///< the sides are sampled this far from the seam
-  double min_span_share = 0.6;      ///< share of the lines across the face on which the valley is seen
+  double min_span_share = 0.65;     ///< share of the lines across the face on which the valley is seen
   double min_part_m = 0.05;         ///< each part must be at least this long
   int max_cuts = 4;                 ///< most cuts per face
   double max_slope_deg = 3.0;       ///< the seam may cross the face's axes this obliquely
@@ -270,8 +270,8 @@ struct SeamSplitOptions {
             schema::range(0.0005, 0.05));
     v.field("min_span_share", min_span_share,
             "Share of the lines across the face on which the seam must be seen: print running over the gap "
-            "between two boxes (a dark patch, a label's edge) hides it from some lines. 0.5 starts cutting "
-            "single printed boxes.",
+            "between two boxes (a dark patch, a label's edge) hides it from some lines. 0.6 cuts the L left of a "
+            "box's top around a box lying on its corner, along that box's edge; 0.5 cuts single printed boxes.",
             schema::range(0.1, 1.0));
     v.field("min_part_m", min_part_m, "Each part of a cut face is at least this long (m).", schema::range(0.005, 1.0));
     v.field("max_cuts", max_cuts, "Most cuts made in one face.", schema::range(0, 20));
