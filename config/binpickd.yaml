@@ -350,6 +350,11 @@ perception:
       occluder_height_m: 0.015
       # Most cuts made in one region. [0 to 10]
       max_cuts: 2
+      # Besides along the sides meeting at the deepest concave corner, a region is cut through that
+      # corner along the axes of its rectangle (ragged borders turn the sides), when the two parts'
+      # mean heights differ by this much: a line along the rectangle can also run through one box
+      # with a notch (m). [0 to 0.1]
+      min_axis_step_m: 0.002
     # Robust plane per face.
     plane_fit:
       # Refits after dropping outliers. [0 to 10]

@@ -915,10 +915,11 @@ struct Cut {
   double fill = 0.0;
 };
 
-Cut cut_along(const cv::Mat& mask, const cv::Point2f& from, const cv::Point2f& to, int min_part_pixels) {
+Cut cut_along(const cv::Mat& mask, const cv::Point2f& from, const cv::Point2f& to, int min_part_pixels,
+              int thickness = 2) {
   Cut cut;
   cv::Mat parts = mask.clone();
-  cv::line(parts, from, to, cv::Scalar(0), 2, cv::LINE_8);
+  cv::line(parts, from, to, cv::Scalar(0), thickness, cv::LINE_8);
   cv::Mat stats, centroids;
   const int count = cv::connectedComponentsWithStats(parts, cut.labels, stats, centroids, 4, CV_32S);
   std::vector<std::pair<int, int>> by_area;  // (pixels, label)
@@ -941,7 +942,8 @@ Cut cut_along(const cv::Mat& mask, const cv::Point2f& from, const cv::Point2f& t
 
 }  // namespace
 
-int ConcaveSplitter::split(const OrganizedCloud& cloud, const std::vector<Plane>& planes, Regions& regions) const {
+int ConcaveSplitter::split(const OrganizedCloud& cloud, const OrganizedCloud& measured,
+                           const std::vector<Plane>& planes, Regions& regions) const {
   if (!options_.enabled || planes.size() != regions.pixels.size()) return 0;
   std::vector<Plane> plane_of = planes;
   std::vector<int> cuts_of(regions.pixels.size(), 0);
@@ -1027,10 +1029,37 @@ int ConcaveSplitter::split(const OrganizedCloud& cloud, const std::vector<Plane>
       const float length = std::hypot(side.x, side.y);
       if (length > 0.0f) lines.emplace_back(corner, corner + side * (reach / length));
     }
+    // The sides read over a few contour points turn with a ragged border; the boxes' edges run
+    // along the region's rectangle, so the cuts through the corner along its two axes are tried
+    // too. Such a line may also run through one box with a notch (a corner lost in shadow): it is
+    // taken only where the two parts' tops differ, as two touching boxes' do.
+    const std::size_t side_lines = lines.size();
+    const float rect_angle = cv::minAreaRect(contour).angle * static_cast<float>(kPi / 180.0);
+    for (const cv::Point2f axis : {cv::Point2f(std::cos(rect_angle), std::sin(rect_angle)),
+                                   cv::Point2f(-std::sin(rect_angle), std::cos(rect_angle))}) {
+      lines.emplace_back(corner - axis * reach, corner + axis * reach);
+    }
+    const auto step_between_parts = [&](const Cut& cut) {
+      std::array<double, 2> sum{};
+      std::array<int, 2> count{};
+      for (const int i : pixels) {
+        if (!measured.valid(static_cast<std::size_t>(i))) continue;
+        const std::size_t side =
+            cut.labels.at<int>(i / cloud.width - y0 + kPad, i % cloud.width - x0 + kPad) == cut.part_b ? 1 : 0;
+        sum[side] += plane_of[r].distance(measured.points[static_cast<std::size_t>(i)].cast<double>());
+        ++count[side];
+      }
+      return count[0] > 0 && count[1] > 0 ? std::abs(sum[1] / count[1] - sum[0] / count[0]) : 0.0;
+    };
     Cut best;
-    for (const auto& [from, to] : lines) {
-      Cut cut = cut_along(mask, from, to, options_.min_part_pixels);
-      if (cut.part_b >= 0 && cut.fill > best.fill) best = std::move(cut);
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      // Along an axis the part cut off can be a neighbour's ledge a few pixels wide, which a
+      // two-pixel line would eat into; a one-pixel 8-connected line already parts 4-connected pixels.
+      Cut cut = k < side_lines ? cut_along(mask, lines[k].first, lines[k].second, options_.min_part_pixels)
+                               : cut_along(mask, lines[k].first, lines[k].second, options_.min_part_pixels / 2, 1);
+      if (cut.part_b < 0 || cut.fill <= best.fill) continue;
+      if (k >= side_lines && step_between_parts(cut) < options_.min_axis_step_m) continue;
+      best = std::move(cut);
     }
     if (best.part_b < 0 || best.fill < fill + options_.min_gain) {
       ++r;

@@ -81,6 +81,9 @@ class Pipeline::Impl {
     clock.lap("depth_filter");
     trace.cloud = fusion.fuse(depth, bgr, segmentation.labels);
     result.counts["cloud_points"] = trace.cloud.valid_count;
+    // The unsmoothed depth, for heights across edges: smoothing pulls pixels near an edge towards
+    // what lies beyond it.
+    const OrganizedCloud raw = fusion.fuse(measured, cv::Mat(), cv::Mat());
     clock.lap("fusion");
     const std::vector<Eigen::Vector3f> normal_grid = normals.compute(trace.cloud, viewpoint);
     clock.lap("normals");
@@ -102,7 +105,7 @@ class Pipeline::Impl {
     const int joins = merger.merge(trace.cloud, static_cast<int>(segmentation.segments.size()), planes, regions);
     result.counts["fragments_joined"] = joins;
     if (joins > 0) fit_all();
-    const int cuts = concave.split(trace.cloud, planes, regions);
+    const int cuts = concave.split(trace.cloud, raw, planes, regions);
     result.counts["regions_cut"] = cuts;
     if (cuts > 0) fit_all();
     result.counts["planes"] = static_cast<int>(planes.size());
@@ -131,8 +134,7 @@ class Pipeline::Impl {
     }
     result.counts["faces_after_seams"] = static_cast<int>(trace.faces.size());
     clock.lap("seam_split");
-    // The refit uses the unsmoothed depth: smoothing pulls pixels near an edge towards the floor.
-    const OrganizedCloud raw = fusion.fuse(measured, cv::Mat(), cv::Mat());
+    // The refit uses the unsmoothed depth.
     std::vector<EdgeFitReport> fitted(trace.faces.size());
     for_each_index(static_cast<int>(trace.faces.size()), [&](int f) {
       Face& face = trace.faces[static_cast<std::size_t>(f)];

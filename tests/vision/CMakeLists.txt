@@ -15,6 +15,7 @@ binpick_add_gtest(fusion_test SOURCES fusion_test.cpp DEPS binpick_vision LABELS
 binpick_add_gtest(plane_outline_test SOURCES plane_outline_test.cpp DEPS binpick_vision opencv_imgproc LABELS unit)
 binpick_add_gtest(depth_smoothing_test SOURCES depth_smoothing_test.cpp DEPS binpick_vision LABELS unit)
 binpick_add_gtest(saturation_fill_test SOURCES saturation_fill_test.cpp DEPS binpick_vision LABELS unit)
+binpick_add_gtest(concave_split_test SOURCES concave_split_test.cpp DEPS binpick_vision LABELS unit)
 binpick_add_gtest(detection_tools_test SOURCES detection_tools_test.cpp
   DEPS binpick_vision opencv_imgcodecs nlohmann_json::nlohmann_json LABELS integration)
 add_dependencies(detection_tools_test binpick-sim binpick-detect binpick-evaluate)

@@ -345,6 +345,7 @@ struct ConcaveSplitOptions {
   double min_gain = 0.05;            ///< the parts' fill must beat the region's by this much
   double occluder_height_m = 0.015;  ///< hull pixels this far above the region's plane mean a box lies on it
   int max_cuts = 2;                  ///< most cuts per region
+  double min_axis_step_m = 0.002;    ///< a cut along the region's rectangle needs parts this much apart in height
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -369,14 +370,21 @@ struct ConcaveSplitOptions {
             "outside the region that high, or half of it without depth, and it is not cut (m).",
             schema::range(0.001, 0.5));
     v.field("max_cuts", max_cuts, "Most cuts made in one region.", schema::range(0, 10));
+    v.field("min_axis_step_m", min_axis_step_m,
+            "Besides along the sides meeting at the deepest concave corner, a region is cut through that corner "
+            "along the axes of its rectangle (ragged borders turn the sides), when the two parts' mean heights "
+            "differ by this much: a line along the rectangle can also run through one box with a notch (m).",
+            schema::range(0.0, 0.1));
   }
 };
 
 class ConcaveSplitter {
  public:
   explicit ConcaveSplitter(const ConcaveSplitOptions& options) : options_(options) {}
-  /// Cuts regions in place (new parts are appended); `planes` are the regions' planes; returns the cuts made.
-  int split(const OrganizedCloud& cloud, const std::vector<Plane>& planes, Regions& regions) const;
+  /// Cuts regions in place (new parts are appended); `planes` are the regions' planes, `measured`
+  /// the same grid from the unsmoothed depth (the parts' heights); returns the cuts made.
+  int split(const OrganizedCloud& cloud, const OrganizedCloud& measured, const std::vector<Plane>& planes,
+            Regions& regions) const;
 
  private:
   ConcaveSplitOptions options_;
