@@ -75,10 +75,6 @@ struct RimPlane {
   std::vector<bool> on_face;
 };
 
-/// Its distance from the nearest rim pixels, by median: the rim also holds mixed pixels at the
-/// face's edges, which read farther. The nearest tenth lies about 1.3 sigma of the range noise in
-/// front of the face, so the first set reaches a tolerance and a half behind it; then what lies
-/// within the tolerance (or 2.5 RMS, for noisy single frames) of the median, three times.
 /// Each rim pixel's distance along `normal` (the plane n.X = distance it lies on).
 std::vector<double> distances_along(const std::vector<RimPixel>& rim, const Eigen::Vector3d& normal) {
   std::vector<double> along(rim.size());
@@ -92,6 +88,11 @@ double nearest_tenth(std::vector<double> along) {
   return along[along.size() / 10];
 }
 
+/// The rim's plane of the given normal, its distance from the nearest rim pixels by median: the
+/// rim also holds mixed pixels at the face's edges, which read farther. The nearest tenth lies
+/// about 1.3 sigma of the range noise in front of the face, so the first set reaches a tolerance
+/// and a half behind it; then what lies within the tolerance (or 2.5 RMS, for noisy single
+/// frames) of the median, three times.
 RimPlane fit_rim(const std::vector<RimPixel>& rim, const Eigen::Vector3d& normal, double tolerance_m) {
   RimPlane plane;
   plane.normal = normal;
