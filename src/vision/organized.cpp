@@ -73,7 +73,17 @@ struct RimPlane {
   double rms = std::numeric_limits<double>::infinity();
   int members = 0;
   std::vector<bool> on_face;
+  std::vector<double> along;  ///< each rim pixel's distance along the normal
 };
+
+/// How many of the 8 directions around the patch the rim pixels marked `on` cover.
+int sectors_covered(const std::vector<RimPixel>& rim, const std::vector<bool>& on) {
+  std::array<bool, 8> sectors{};
+  for (std::size_t k = 0; k < rim.size(); ++k) {
+    if (on[k]) sectors[static_cast<std::size_t>(rim[k].sector)] = true;
+  }
+  return static_cast<int>(std::count(sectors.begin(), sectors.end(), true));
+}
 
 /// Each rim pixel's distance along `normal` (the plane n.X = distance it lies on).
 std::vector<double> distances_along(const std::vector<RimPixel>& rim, const Eigen::Vector3d& normal) {
@@ -96,7 +106,8 @@ double nearest_tenth(std::vector<double> along) {
 RimPlane fit_rim(const std::vector<RimPixel>& rim, const Eigen::Vector3d& normal, double tolerance_m) {
   RimPlane plane;
   plane.normal = normal;
-  const std::vector<double> along = distances_along(rim, normal);
+  plane.along = distances_along(rim, normal);
+  const std::vector<double>& along = plane.along;
   const double nearest = nearest_tenth(along);
   plane.on_face.resize(rim.size());
   for (std::size_t k = 0; k < rim.size(); ++k) plane.on_face[k] = along[k] <= nearest + 2.5 * tolerance_m;
@@ -121,13 +132,14 @@ RimPlane fit_rim(const std::vector<RimPixel>& rim, const Eigen::Vector3d& normal
   return plane;
 }
 
-/// The nearest level the rim holds all round, along `normal`: from the rim's nearest tenth, the
-/// median of what lies within `window_m` of the level, until it settles (a flat-kernel mode
-/// search). None when that level holds less than `min_share` of the rim or fewer than
-/// `min_sectors` of its 8 directions: the nearest surface is then a neighbour on one side.
-std::optional<double> nearest_rim_level(const std::vector<RimPixel>& rim, const Eigen::Vector3d& normal,
-                                        double window_m, double min_share, int min_sectors) {
-  const std::vector<double> along = distances_along(rim, normal);
+/// The nearest level the rim holds all round, along the normal of `plane` (fitted to `rim`): from
+/// the rim's nearest tenth, the median of what lies within `window_m` of the level, until it
+/// settles (a flat-kernel mode search). None when that level holds less than `min_share` of the
+/// rim or fewer than `min_sectors` of its 8 directions: the nearest surface is then a neighbour on
+/// one side.
+std::optional<double> nearest_rim_level(const std::vector<RimPixel>& rim, const RimPlane& plane, double window_m,
+                                        double min_share, int min_sectors) {
+  const std::vector<double>& along = plane.along;
   double level = nearest_tenth(along);
   std::vector<double> near;
   for (int round = 0; round < 20; ++round) {
@@ -142,15 +154,11 @@ std::optional<double> nearest_rim_level(const std::vector<RimPixel>& rim, const 
     level = *middle;
     if (settled) break;
   }
-  std::array<bool, 8> sectors{};
-  std::size_t members = 0;
-  for (std::size_t k = 0; k < rim.size(); ++k) {
-    if (std::abs(along[k] - level) > window_m) continue;
-    ++members;
-    sectors[static_cast<std::size_t>(rim[k].sector)] = true;
-  }
+  std::vector<bool> on_level(rim.size());
+  for (std::size_t k = 0; k < rim.size(); ++k) on_level[k] = std::abs(along[k] - level) <= window_m;
+  const auto members = std::count(on_level.begin(), on_level.end(), true);
   if (static_cast<double>(members) < min_share * static_cast<double>(rim.size()) ||
-      std::count(sectors.begin(), sectors.end(), true) < min_sectors) {
+      sectors_covered(rim, on_level) < min_sectors) {
     return std::nullopt;
   }
   return level;
@@ -209,18 +217,14 @@ int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
       const RimPlane level = fit_rim(rim, *level_, options_.rim_tolerance_m);
       if (level.members >= face.members * 4 / 5 && level.rms <= face.rms) face = level;
     }
-    std::array<bool, 8> sectors{};
-    for (std::size_t k = 0; k < rim.size(); ++k) {
-      if (face.on_face[k]) sectors[static_cast<std::size_t>(rim[k].sector)] = true;
-    }
     if (face.members < 4 || face.members < options_.min_rim_share * static_cast<double>(rim.size()) ||
-        std::count(sectors.begin(), sectors.end(), true) < options_.min_sectors || face.rms > options_.max_rms_m ||
+        sectors_covered(rim, face.on_face) < options_.min_sectors || face.rms > options_.max_rms_m ||
         face.distance <= 0.0) {
       continue;
     }
     if (options_.nearest_level) {
       const std::optional<double> nearest =
-          nearest_rim_level(rim, face.normal, level_window_m, options_.min_rim_share, options_.min_sectors);
+          nearest_rim_level(rim, face, level_window_m, options_.min_rim_share, options_.min_sectors);
       if (nearest) face.distance = *nearest;
     }
     for (int v = 0; v < box.height; ++v) {
