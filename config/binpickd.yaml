@@ -236,6 +236,14 @@ perception:
     # cut along RGB seams and outlined from depth (much faster; the segmenter is tuned for packed
     # pallets).
     use_segmenter: false
+    # The depth image cut to the bin.
+    bin_crop:
+      # Drop depth readings outside the bin's rectangle (in the depth image) before any other stage.
+      # Needs the bin in the calibration; without one the whole frame is used.
+      enabled: true
+      # Kept beyond the bin's inner walls, at floor and at rim height (m): the wall tops and a
+      # little of what lies around them. [0 to 0.5]
+      margin_m: 0.04
     # Saturated patches of glossy faces rebuilt from their rim.
     saturation_fill:
       # Fill saturated patches (no depth, saturated amplitude: glossy faces facing the sensor) from

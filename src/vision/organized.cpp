@@ -42,6 +42,51 @@ double estimate_depth_noise_m(const cv::Mat& depth_m) {
   return 1.4826 * static_cast<double>(*middle) / std::sqrt(1.5);
 }
 
+BinCrop::BinCrop(const BinCropOptions& options, const CellCalibration& calibration)
+    : roi_(0, 0, calibration.depth.width, calibration.depth.height) {
+  BinCropOptions checked = options;
+  schema::validate(checked, "perception.fast.bin_crop");
+  if (!options.enabled || !calibration.bin || calibration.depth.fx <= 0.0) return;
+  const BinGeometry& bin = *calibration.bin;
+  const Transform T_depth_bin = calibration.T_base_depth.inverse() * bin.T_base_bin;
+  double u_lo = 1e9, v_lo = 1e9, u_hi = -1e9, v_hi = -1e9;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d p((corner & 1 ? 0.5 : -0.5) * bin.size.x() + (corner & 1 ? 1.0 : -1.0) * options.margin_m,
+                            (corner & 2 ? 0.5 : -0.5) * bin.size.y() + (corner & 2 ? 1.0 : -1.0) * options.margin_m,
+                            corner & 4 ? bin.size.z() : 0.0);
+    const Eigen::Vector3d q = T_depth_bin * p;
+    if (q.z() <= 0.0) return;  // the bin reaches behind the sensor: no rectangle says what it sees
+    const Eigen::Vector2d uv = calibration.depth.project(q);
+    u_lo = std::min(u_lo, uv.x());
+    v_lo = std::min(v_lo, uv.y());
+    u_hi = std::max(u_hi, uv.x());
+    v_hi = std::max(v_hi, uv.y());
+  }
+  const cv::Rect box(cv::Point(static_cast<int>(std::floor(u_lo)), static_cast<int>(std::floor(v_lo))),
+                     cv::Point(static_cast<int>(std::ceil(u_hi)) + 1, static_cast<int>(std::ceil(v_hi)) + 1));
+  const cv::Rect clipped = box & roi_;
+  if (clipped.area() == 0) return;
+  roi_ = clipped;
+  whole_frame_ = false;
+}
+
+int BinCrop::apply(cv::Mat& depth_m) const {
+  if (whole_frame_ || depth_m.type() != CV_32FC1 || depth_m.cols < roi_.br().x || depth_m.rows < roi_.br().y) {
+    return 0;
+  }
+  int dropped = 0;
+  for (int v = 0; v < depth_m.rows; ++v) {
+    float* row = depth_m.ptr<float>(v);
+    const bool inside_rows = v >= roi_.y && v < roi_.y + roi_.height;
+    for (int u = 0; u < depth_m.cols; ++u) {
+      if (inside_rows && u >= roi_.x && u < roi_.x + roi_.width) continue;
+      if (row[u] > 0.0f) ++dropped;
+      row[u] = 0.0f;
+    }
+  }
+  return dropped;
+}
+
 double DepthSmoother::sigma_depth_for(const cv::Mat& depth_m) const {
   if (options_.noise_factor <= 0.0) return options_.sigma_depth_m;
   const double noise = estimate_depth_noise_m(depth_m);
@@ -49,10 +94,10 @@ double DepthSmoother::sigma_depth_for(const cv::Mat& depth_m) const {
   return std::clamp(options_.noise_factor * noise, 0.003, options_.sigma_depth_m);
 }
 
-cv::Mat DepthSmoother::smooth(const cv::Mat& depth_m) const {
+cv::Mat DepthSmoother::smooth(const cv::Mat& depth_m, double sigma_depth_m) const {
   if (!options_.enabled || depth_m.empty()) return depth_m.clone();
   cv::Mat out;
-  cv::bilateralFilter(depth_m, out, options_.diameter_px, sigma_depth_for(depth_m), options_.sigma_space_px);
+  cv::bilateralFilter(depth_m, out, options_.diameter_px, sigma_depth_m, options_.sigma_space_px);
   out.setTo(0.0f, depth_m <= 0.0f);
   return out;
 }

@@ -55,6 +55,7 @@ class Pipeline::Impl {
         calibration(calib),
         segmenter(std::move(rgb_segmenter)),
         fusion(calib),
+        crop(opts.fast.bin_crop, calib),
         viewpoint(calib.T_base_depth.translation()),
         saturation_filler(opts.fast.saturation_fill, calib.depth, level_in_depth(calib)),
         smoother(opts.fast.smoothing),
@@ -76,8 +77,16 @@ class Pipeline::Impl {
     // Saturated patches are filled in the measured depth: the smoothing and the edge fit's refit read it.
     cv::Mat measured = depth_m.clone();
     result.counts["saturated_filled"] = saturation_filler.fill(measured, amplitude);
-    cv::Mat depth = smoother.smooth(measured);
-    result.counts["holes_filled"] = hole_filler.fill(depth);
+    // The frame's noise is read before the crop: the flat floor around the bin shows it best (the
+    // bin holds more edges), and the smoothing's noise_factor is set for the whole frame's.
+    const double sigma_depth_m = smoother.sigma_depth_for(measured);
+    result.counts["outside_bin"] = crop.apply(measured);
+    // Smoothing and hole filling only inside the crop: outside it nothing is left to smooth.
+    const cv::Rect& roi = crop.roi();
+    cv::Mat depth = cv::Mat::zeros(measured.size(), CV_32FC1);
+    smoother.smooth(measured(roi), sigma_depth_m).copyTo(depth(roi));
+    cv::Mat depth_in_roi = depth(roi);
+    result.counts["holes_filled"] = hole_filler.fill(depth_in_roi);
     clock.lap("depth_filter");
     trace.cloud = fusion.fuse(depth, bgr, segmentation.labels);
     result.counts["cloud_points"] = trace.cloud.valid_count;
@@ -189,6 +198,7 @@ class Pipeline::Impl {
   CellCalibration calibration;
   std::unique_ptr<Segmenter> segmenter;
   Fusion fusion;
+  BinCrop crop;
   Eigen::Vector3d viewpoint;
   SaturationFiller saturation_filler;
   DepthSmoother smoother;

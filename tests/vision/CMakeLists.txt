@@ -14,6 +14,7 @@ binpick_add_gtest(seam_split_test SOURCES seam_split_test.cpp DEPS binpick_visio
 binpick_add_gtest(fusion_test SOURCES fusion_test.cpp DEPS binpick_vision LABELS unit)
 binpick_add_gtest(plane_outline_test SOURCES plane_outline_test.cpp DEPS binpick_vision opencv_imgproc LABELS unit)
 binpick_add_gtest(depth_smoothing_test SOURCES depth_smoothing_test.cpp DEPS binpick_vision LABELS unit)
+binpick_add_gtest(bin_crop_test SOURCES bin_crop_test.cpp DEPS binpick_vision_testing LABELS unit)
 binpick_add_gtest(saturation_fill_test SOURCES saturation_fill_test.cpp DEPS binpick_vision LABELS unit)
 binpick_add_gtest(concave_split_test SOURCES concave_split_test.cpp DEPS binpick_vision LABELS unit)
 binpick_add_gtest(detection_tools_test SOURCES detection_tools_test.cpp

@@ -14,6 +14,7 @@ namespace binpick::vision {
 /// The `fast` profile's 3D stages, on the organized depth grid.
 struct FastLocalizerOptions {
   bool use_segmenter = false;  ///< run the RGB segmenter (segmentation.fast) and respect its segments
+  BinCropOptions bin_crop;
   DepthSmoothingOptions smoothing;
   SaturationFillOptions saturation_fill;
   HoleFillingOptions hole_filling;
@@ -31,6 +32,7 @@ struct FastLocalizerOptions {
     v.field("use_segmenter", use_segmenter,
             "Run the fast RGB segmenter and keep faces within its segments. Off: faces come from depth, are cut "
             "along RGB seams and outlined from depth (much faster; the segmenter is tuned for packed pallets).");
+    v.section("bin_crop", bin_crop, "The depth image cut to the bin.");
     v.section("saturation_fill", saturation_fill, "Saturated patches of glossy faces rebuilt from their rim.");
     v.section("smoothing", smoothing, "Edge-preserving depth smoothing.");
     v.section("hole_filling", hole_filling, "Filling of depth dropouts.");

@@ -18,6 +18,38 @@
 
 namespace binpick::vision {
 
+/// The depth image cut to the bin: the ToF sees about three times the bin's area (the cell floor
+/// around it), and every pixel stage after this one skips pixels without a reading.
+struct BinCropOptions {
+  bool enabled = true;
+  double margin_m = 0.04;  ///< kept beyond the bin's inner walls, on the floor and at the rim
+
+  template <class Visitor>
+  void describe(Visitor& v) {
+    v.field("enabled", enabled,
+            "Drop depth readings outside the bin's rectangle (in the depth image) before any other stage. "
+            "Needs the bin in the calibration; without one the whole frame is used.");
+    v.field("margin_m", margin_m,
+            "Kept beyond the bin's inner walls, at floor and at rim height (m): the wall tops and a little of "
+            "what lies around them.",
+            schema::range(0.0, 0.5));
+  }
+};
+
+class BinCrop {
+ public:
+  /// The rectangle is computed once from the bin and the depth camera; no bin: the whole frame.
+  BinCrop(const BinCropOptions& options, const CellCalibration& calibration);
+  /// The depth pixels kept (the whole frame when disabled or without a bin).
+  const cv::Rect& roi() const { return roi_; }
+  /// Zeroes CV_32FC1 metres outside roi(); returns how many readings were dropped.
+  int apply(cv::Mat& depth_m) const;
+
+ private:
+  cv::Rect roi_;
+  bool whole_frame_ = true;
+};
+
 /// Edge-preserving smoothing of the depth image (bilateral), against ToF noise.
 struct DepthSmoothingOptions {
   bool enabled = true;
@@ -52,7 +84,9 @@ class DepthSmoother {
  public:
   explicit DepthSmoother(const DepthSmoothingOptions& options) : options_(options) {}
   /// Smooths CV_32FC1 metres; pixels without a reading stay 0.
-  cv::Mat smooth(const cv::Mat& depth_m) const;
+  cv::Mat smooth(const cv::Mat& depth_m) const { return smooth(depth_m, sigma_depth_for(depth_m)); }
+  /// The same with the depth sigma given, for a part of a frame whose sigma the whole frame gave.
+  cv::Mat smooth(const cv::Mat& depth_m, double sigma_depth_m) const;
   /// The depth sigma smooth() uses on this frame.
   double sigma_depth_for(const cv::Mat& depth_m) const;
 
