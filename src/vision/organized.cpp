@@ -26,19 +26,41 @@ double estimate_depth_noise_m(const cv::Mat& depth_m) {
   if (depth_m.empty() || depth_m.type() != CV_32FC1 || depth_m.cols < 3) return 0.0;
   // z[u] - (z[u-1] + z[u+1]) / 2 has variance 1.5 sigma^2 on a plane seen square-on (and nearly so
   // on a tilted one over three pixels); the median absolute value over 0.6745 is its sigma.
-  std::vector<float> residuals;
-  residuals.reserve(static_cast<std::size_t>(depth_m.rows) * static_cast<std::size_t>(depth_m.cols));
-  for (int v = 0; v < depth_m.rows; ++v) {
-    const float* row = depth_m.ptr<float>(v);
-    for (int u = 1; u + 1 < depth_m.cols; ++u) {
-      if (!(row[u - 1] > 0.0f && row[u] > 0.0f && row[u + 1] > 0.0f)) continue;
-      const float residual = std::abs(row[u] - 0.5f * (row[u - 1] + row[u + 1]));
-      if (residual < 0.05f) residuals.push_back(residual);
+  // The median in two passes, without sorting them all: a histogram finds the bin that holds it,
+  // then only that bin's residuals are ordered.
+  constexpr float kMax = 0.05f;
+  constexpr int kBins = 5000;  // 10 um each
+  const auto for_each_residual = [&](const auto& use) {
+    for (int v = 0; v < depth_m.rows; ++v) {
+      const float* row = depth_m.ptr<float>(v);
+      for (int u = 1; u + 1 < depth_m.cols; ++u) {
+        if (!(row[u - 1] > 0.0f && row[u] > 0.0f && row[u + 1] > 0.0f)) continue;
+        const float residual = std::abs(row[u] - 0.5f * (row[u - 1] + row[u + 1]));
+        if (residual < kMax) use(residual, std::min(kBins - 1, static_cast<int>(residual * (kBins / kMax))));
+      }
     }
+  };
+  std::vector<int> histogram(kBins, 0);
+  std::size_t count = 0;
+  for_each_residual([&](float, int bin) {
+    ++histogram[static_cast<std::size_t>(bin)];
+    ++count;
+  });
+  if (count < 100) return 0.0;
+  // The element of rank count / 2, as nth_element would pick it from all residuals.
+  std::size_t rank = count / 2;
+  int median_bin = 0;
+  while (rank >= static_cast<std::size_t>(histogram[static_cast<std::size_t>(median_bin)])) {
+    rank -= static_cast<std::size_t>(histogram[static_cast<std::size_t>(median_bin)]);
+    ++median_bin;
   }
-  if (residuals.size() < 100) return 0.0;
-  const auto middle = residuals.begin() + static_cast<long>(residuals.size() / 2);
-  std::nth_element(residuals.begin(), middle, residuals.end());
+  std::vector<float> in_bin;
+  in_bin.reserve(static_cast<std::size_t>(histogram[static_cast<std::size_t>(median_bin)]));
+  for_each_residual([&](float residual, int bin) {
+    if (bin == median_bin) in_bin.push_back(residual);
+  });
+  const auto middle = in_bin.begin() + static_cast<long>(rank);
+  std::nth_element(in_bin.begin(), middle, in_bin.end());
   return 1.4826 * static_cast<double>(*middle) / std::sqrt(1.5);
 }
 
@@ -787,16 +809,26 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
   constexpr int kLines = 15;
   const int steps = static_cast<int>(along / kStep);
   const int offset = std::max(1, static_cast<int>(std::lround(options_.valley_offset_m / kStep)));
-  std::vector<double> profile(static_cast<std::size_t>(steps * kLines));
+  std::vector<double> profile(static_cast<std::size_t>(steps * kLines), -1.0);  // -1: off the image
   // The sample lines run over the middle 80 % of the face, `across` its extent.
   const auto line_offset = [&](int line) { return (-0.4 + 0.8 * line / (kLines - 1)) * across; };
+  // Each line is projected every kKnot samples and taken as straight in between: over 8 mm the
+  // lens distortion bends it by far less than a pixel.
+  constexpr int kKnot = 8;
   for (int line = 0; line < kLines; ++line) {
     const double s = line_offset(line);
-    for (int k = 0; k < steps; ++k) {
-      const Eigen::Vector3d p = c + a * (-along / 2.0 + (k + 0.5) * kStep) + b * s;
-      Eigen::Vector2d uv;
-      profile[static_cast<std::size_t>(line * steps + k)] =
-          project_to_rgb(calibration_.rgb, T_rgb_base_, p, uv) ? grey_at(bgr, uv.x(), uv.y()) : -1.0;
+    const auto pixel = [&](int k, Eigen::Vector2d& uv) {
+      return project_to_rgb(calibration_.rgb, T_rgb_base_, c + a * (-along / 2.0 + (k + 0.5) * kStep) + b * s, uv);
+    };
+    for (int k0 = 0; k0 < steps; k0 += kKnot) {
+      const int k1 = std::min(k0 + kKnot, steps - 1);
+      Eigen::Vector2d uv0, uv1;
+      if (!pixel(k0, uv0) || !pixel(k1, uv1)) continue;
+      for (int k = k0; k <= k1; ++k) {
+        const double f = k1 > k0 ? static_cast<double>(k - k0) / (k1 - k0) : 0.0;
+        const Eigen::Vector2d uv = uv0 + (uv1 - uv0) * f;
+        profile[static_cast<std::size_t>(line * steps + k)] = grey_at(bgr, uv.x(), uv.y());
+      }
     }
   }
   // The face's axes come from a depth outline and can be off by a degree or two, so the
@@ -836,6 +868,15 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
     }
   }
   const int window = static_cast<int>(std::lround(options_.pattern_window_m / kStep));
+  // Each sample's count of strong changes within the window, once for all slopes.
+  std::vector<int> pattern(profile.size());
+  for (int line = 0; line < kLines; ++line) {
+    const int* count = &changes[static_cast<std::size_t>(line * (steps + 1))];
+    for (int at = 0; at < steps; ++at) {
+      pattern[static_cast<std::size_t>(line * steps + at)] =
+          count[std::min(steps, at + window + 1)] - count[std::max(0, at - window)];
+    }
+  }
   std::array<int, kLines> near_changes{};
   bool found = false;
   strength = 0.0;
@@ -851,11 +892,10 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
       for (int line = 0; line < kLines; ++line) {
         const int at = k + shift[static_cast<std::size_t>(line)];
         if (at - offset < 0 || at + offset >= steps) continue;
-        const double valley = valleys[static_cast<std::size_t>(line * steps + at)];
+        const auto i = static_cast<std::size_t>(line * steps + at);
+        const double valley = valleys[i];
         if (valley != not_a_valley) {
-          near_changes[static_cast<std::size_t>(seen)] =
-              changes[static_cast<std::size_t>(line * (steps + 1) + std::min(steps, at + window + 1))] -
-              changes[static_cast<std::size_t>(line * (steps + 1) + std::max(0, at - window))];
+          near_changes[static_cast<std::size_t>(seen)] = pattern[i];
           ++seen;
           depth_sum += valley;
         }

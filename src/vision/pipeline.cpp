@@ -88,7 +88,9 @@ class Pipeline::Impl {
     cv::Mat depth_in_roi = depth(roi);
     result.counts["holes_filled"] = hole_filler.fill(depth_in_roi);
     clock.lap("depth_filter");
-    trace.cloud = fusion.fuse(depth, bgr, segmentation.labels);
+    // Points take the RGB segments' labels when there are segments; their colours no stage reads
+    // (the edges are read from the image itself), so without segments nothing is projected.
+    trace.cloud = fusion.fuse(depth, segmentation.labels.empty() ? cv::Mat() : bgr, segmentation.labels);
     result.counts["cloud_points"] = trace.cloud.valid_count;
     // The unsmoothed depth, for heights across edges: smoothing pulls pixels near an edge towards
     // what lies beyond it.

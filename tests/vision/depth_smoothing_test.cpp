@@ -1,7 +1,10 @@
 // The depth smoother's sigma follows the frame's own noise: the estimate from
 // row second differences, its clamping, and the edge a tighter sigma keeps.
 
+#include <algorithm>
+#include <cmath>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -29,6 +32,25 @@ cv::Mat noisy_plane(double sigma_m, unsigned seed) {
 TEST(EstimateDepthNoise, RecoversTheSigmaOfANoisyTiltedPlane) {
   for (const double sigma : {0.002, 0.007, 0.013}) {
     EXPECT_NEAR(estimate_depth_noise_m(noisy_plane(sigma, 7)), sigma, 0.1 * sigma) << sigma;
+  }
+}
+
+// The estimate's median, found through a histogram, is the one of all residuals sorted.
+TEST(EstimateDepthNoise, IsExactlyTheMedianOfAllResiduals) {
+  for (const unsigned seed : {1u, 2u, 3u}) {
+    const cv::Mat depth = noisy_plane(0.001 * seed, seed);
+    std::vector<float> residuals;
+    for (int v = 0; v < depth.rows; ++v) {
+      for (int u = 1; u + 1 < depth.cols; ++u) {
+        const float a = depth.at<float>(v, u - 1), b = depth.at<float>(v, u), c = depth.at<float>(v, u + 1);
+        if (!(a > 0.0f && b > 0.0f && c > 0.0f)) continue;
+        const float residual = std::abs(b - 0.5f * (a + c));
+        if (residual < 0.05f) residuals.push_back(residual);
+      }
+    }
+    std::sort(residuals.begin(), residuals.end());
+    const double expected = 1.4826 * static_cast<double>(residuals[residuals.size() / 2]) / std::sqrt(1.5);
+    EXPECT_DOUBLE_EQ(estimate_depth_noise_m(depth), expected) << seed;
   }
 }
 
