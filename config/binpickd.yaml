@@ -463,6 +463,13 @@ perception:
       # degrees, and mixed and multipath returns make the residuals understate it: 25 (a 5-sigma
       # tilt) rather than the 99.9 % point 13.8. 0 = always keep the measured normal. [0 to 100]
       floor_parallel_chi2: 25
+      # The refit's points are cut in two along each side's direction (at a third, half and two
+      # thirds) and a plane fitted to each part: where the two tilts differ by this chi-square (2
+      # dof, from the parts' own residuals), the angle between them is the face's fold
+      # (ranking.max_fold_deg). A region grown over a box's ridge (its top and its end face, each 45
+      # deg) fits one level plane whose residuals the single-frame noise (~13 mm) hides; its halves
+      # do not. 0 = never measured. [0 to 1000]
+      fold_chi2: 300
       # A side moved further than this inside the depth rectangle must leave depth off the face's
       # plane behind it; where the depth there is still the face, the line was a tape or print edge
       # and the side is searched again within this of the depth rectangle (m, about a depth pixel).
@@ -590,6 +597,11 @@ perception:
     # A face with fewer depth points is noise or a piece of wall, not a box: it is not counted in
     # boxes_seen (so an emptied bin answers EMPTY). [0 to 100000]
     min_box_points: 30
+    # A face whose two parts lie on planes this far apart (deg; measured by the edge fit,
+    # perception.fast.edge_fit.fold_chi2) spans two faces of one box, such as the top and end face
+    # of a box standing on an edge, and its one plane is neither: it is not offered. 90 = never
+    # refused. [0 to 90]
+    max_fold_deg: 20
     # A face with more than this share of its outline against a higher surface may be partly hidden
     # or have a box on it: offered only when no other face is (1 = off). [0 to 1]
     max_higher_border: 0.25

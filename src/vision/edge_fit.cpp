@@ -153,6 +153,64 @@ WeightedPlane robust_plane(std::vector<WeightedPoint>& points, const Eigen::Vect
   return fit;
 }
 
+/// A plane's tilt as slopes along (e1, e2) of a reference frame, and their covariance.
+struct Tilt {
+  Eigen::Vector2d slope = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();
+};
+
+Tilt tilt_in(const WeightedPlane& fit, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, const Eigen::Vector3d& n) {
+  Tilt out;
+  const Eigen::Vector3d& m = fit.plane.normal;
+  const double along = m.dot(n);
+  out.slope = Eigen::Vector2d(m.dot(e1), m.dot(e2)) / along;
+  // The fit's slope covariance is variance * moments^-1 in its own in-plane axes; turned into (e1, e2).
+  const Eigen::Matrix2d own = fit.variance * fit.moments.inverse();
+  Eigen::Matrix2d turn;
+  turn << e1.dot(fit.e1), e1.dot(fit.e2), e2.dot(fit.e1), e2.dot(fit.e2);
+  out.covariance = turn * own * turn.transpose();
+  return out;
+}
+
+/// The largest angle between the planes of two parts of `points` (cut along the face's axes at a
+/// third, half and two thirds) whose tilts differ by at least `min_chi2`; 0 when no cut does.
+double fold_deg(const std::vector<WeightedPoint>& points, const WeightedPlane& whole, const Eigen::Matrix3d& axes,
+                double min_chi2, const Transform& T_depth_base) {
+  constexpr std::size_t kMinPart = 12;
+  if (min_chi2 <= 0.0 || points.size() < 2 * kMinPart) return 0.0;
+  const Eigen::Vector3d& n = whole.plane.normal;
+  double fold = 0.0;
+  std::vector<double> along(points.size());
+  std::vector<WeightedPoint> low, high;
+  for (int axis = 0; axis < 2; ++axis) {
+    const Eigen::Vector3d direction = axes.col(axis);
+    for (std::size_t k = 0; k < points.size(); ++k) along[k] = direction.dot(points[k].p);
+    std::vector<double> sorted = along;
+    std::sort(sorted.begin(), sorted.end());
+    for (const double share : {1.0 / 3.0, 0.5, 2.0 / 3.0}) {
+      const double cut = sorted[static_cast<std::size_t>(share * static_cast<double>(sorted.size() - 1))];
+      low.clear();
+      high.clear();
+      for (std::size_t k = 0; k < points.size(); ++k) (along[k] <= cut ? low : high).push_back(points[k]);
+      if (low.size() < kMinPart || high.size() < kMinPart) continue;
+      const WeightedPlane a = weighted_plane(low, n, T_depth_base);
+      const WeightedPlane b = weighted_plane(high, n, T_depth_base);
+      if (a.plane.inliers == 0 || b.plane.inliers == 0) continue;
+      if (std::abs(a.moments.determinant()) < 1e-18 || std::abs(b.moments.determinant()) < 1e-18) continue;
+      const Tilt ta = tilt_in(a, whole.e1, whole.e2, n);
+      const Tilt tb = tilt_in(b, whole.e1, whole.e2, n);
+      const Eigen::Vector2d difference = ta.slope - tb.slope;
+      const Eigen::Matrix2d covariance = ta.covariance + tb.covariance;
+      if (std::abs(covariance.determinant()) < 1e-24) continue;
+      const double chi2 = difference.dot(covariance.inverse() * difference);
+      if (chi2 < min_chi2) continue;
+      const double angle = std::acos(std::clamp(a.plane.normal.dot(b.plane.normal), -1.0, 1.0)) / kDegToRad;
+      fold = std::max(fold, angle);
+    }
+  }
+  return fold;
+}
+
 }  // namespace
 
 EdgeFitter::EdgeFitter(const EdgeFitOptions& options, const CellCalibration& calibration)
@@ -632,6 +690,7 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
       WeightedPlane fit = robust_plane(inside, normal, options_.outlier_sigma, T_depth_base_);
       if (fit.plane.inliers == 0) return report;                                     // degenerate points
       if (fit.plane.normal.dot(normal) < std::cos(20.0 * kDegToRad)) return report;  // not this face's plane
+      face.fold_deg = fold_deg(inside, fit, axes, options_.fold_chi2, T_depth_base_);
       // The shares speak for the face once its plane is accepted, and only from enough pixels.
       constexpr int kMinMeasured = 20;
       if (measured >= kMinMeasured) {

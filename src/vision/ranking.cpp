@@ -89,6 +89,10 @@ RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
       reject("tilted");
       continue;
     }
+    if (face.fold_deg > options_.max_fold_deg) {
+      reject("folded");
+      continue;
+    }
     if (in_bin && bin_) {
       const Eigen::Vector3d& size = bin_->size;
       if (std::abs(in_bin->x()) > size.x() / 2.0 - cup_reach || std::abs(in_bin->y()) > size.y() / 2.0 - cup_reach) {

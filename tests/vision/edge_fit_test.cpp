@@ -150,6 +150,47 @@ TEST(EdgeFit, AFlatFaceTakesTheFloorNormalAndATiltedOneKeepsItsOwn) {
   EXPECT_GT(std::acos(measured.T_base_face.linear().col(2).dot(floor_up)), 1e-4);  // noise: never exactly flat
 }
 
+// A box standing on one edge shows two faces at 45 deg meeting in a ridge; a region grown over
+// the ridge fits one level plane whose residuals centimetre noise hides. Its two halves lie on
+// planes 90 deg apart, far beyond their noise: the fold. A flat box's halves agree.
+TEST(EdgeFit, AFaceGrownOverABoxsRidgeIsFolded) {
+  testing::SceneOptions options;
+  options.depth_noise_m = 0.010;  // about a single ToF frame's
+  SceneBox on_edge = flat_box(2, -0.10, 0.02, 0.0, {0.16, 0.10, 0.10});
+  on_edge.T_base_box.linear() = Eigen::AngleAxisd(deg_to_rad(45.0), Eigen::Vector3d::UnitX()).toRotationMatrix();
+  on_edge.T_base_box.translation().z() = 0.05 * std::sqrt(2.0);  // resting on the edge
+  const double ridge_z = 0.10 * std::sqrt(2.0);
+  for (const unsigned seed : {1u, 2u, 3u}) {
+    options.seed = seed;
+    const Scene scene =
+        render_scene("ridge and flat", {flat_box(1, 0.14, -0.05, 10.0, {0.16, 0.12, 0.08}), on_edge}, options);
+    const OrganizedCloud cloud = cloud_of(scene);
+    const EdgeFitter fitter({}, scene.calibration);
+
+    // Level, over both faces as the image outlines them (141 mm across), at their mean height.
+    Face ridge;
+    ridge.T_base_face.translation() = on_edge.T_base_box.translation();
+    ridge.T_base_face.translation().z() = ridge_z - 0.035;
+    ridge.length_m = 0.16;
+    ridge.width_m = 0.13;
+    ridge.confidence = 0.5;
+    EXPECT_GE(fitter.fit(ridge, cloud, cv::Mat(), scene.frames.rgb.bgr).sides_snapped, 3) << "seed " << seed;
+    EXPECT_GT(ridge.fold_deg, 60.0) << "seed " << seed;
+    EXPECT_GT(ridge.fold_deg, RankingOptions{}.max_fold_deg);
+
+    Face flat = rough_face(scene.boxes[0], {0.003, 0.003}, 0.006, 0.0);
+    fitter.fit(flat, cloud, cv::Mat(), scene.frames.rgb.bgr);
+    EXPECT_EQ(flat.fold_deg, 0.0) << "seed " << seed;
+
+    EdgeFitOptions never;
+    never.fold_chi2 = 0.0;
+    Face unmeasured = ridge;
+    unmeasured.fold_deg = 0.0;
+    EdgeFitter(never, scene.calibration).fit(unmeasured, cloud, cv::Mat(), scene.frames.rgb.bgr);
+    EXPECT_EQ(unmeasured.fold_deg, 0.0);
+  }
+}
+
 // A small face under the ToF's centimetre of range noise: after the inset the
 // face is hardly wider than the noise is deep, and a principal-axis plane
 // (which takes the noise as isotropic) swings beyond the cup's tolerance on

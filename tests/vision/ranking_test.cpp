@@ -86,6 +86,21 @@ TEST(PickRanker, FiltersTheCupCannotUse) {
   EXPECT_EQ(s.rejected.at("floor"), 1);
 }
 
+TEST(PickRanker, AFaceFoldedOverARidgeIsRefused) {
+  Face ridge = face(0.0, 0.0, 0.1, 0.12, 0.08);
+  ridge.fold_deg = 75.0;  // a box standing on an edge: its top and end face in one level plane
+  Face slightly = face(-0.15, -0.1, 0.1, 0.12, 0.08);
+  slightly.fold_deg = 15.0;
+  const RankingSummary s = PickRanker(RankingOptions{}, bin()).rank({ridge, slightly});
+  ASSERT_EQ(s.candidates.size(), 1u);
+  EXPECT_NEAR(s.candidates[0].T_base_face.translation().x(), -0.15, 1e-9);
+  EXPECT_EQ(s.rejected.at("folded"), 1);
+  EXPECT_EQ(s.verdicts[0], "folded");
+  RankingOptions never;
+  never.max_fold_deg = 90.0;
+  EXPECT_EQ(PickRanker(never, bin()).rank({ridge, slightly}).candidates.size(), 2u);
+}
+
 TEST(PickRanker, ARingWithNothingUnderTheCupIsRefused) {
   Face ring = face(0.0, 0.0, 0.25, 0.2, 0.2);
   std::erase_if(ring.support, [](const Eigen::Vector3f& p) { return p.head<2>().norm() < 0.06f; });

@@ -80,8 +80,9 @@ void print_faces(std::ostream& out, const std::string& frame, const vision::Pipe
     const double tilt = rad_to_deg(std::acos(std::clamp(face.T_base_face.linear()(2, 2), -1.0, 1.0)));
     out << frame << " face " << k << ": centre [" << std::lround(c.x()) << ", " << std::lround(c.y()) << ", "
         << std::lround(c.z()) << "] mm, " << std::lround(face.length_m * 1000.0) << " x "
-        << std::lround(face.width_m * 1000.0) << " mm, tilt " << std::lround(tilt) << " deg, " << face.support.size()
-        << " points, " << (face.rgb_outline ? "RGB" : "depth")
+        << std::lround(face.width_m * 1000.0) << " mm, tilt " << std::lround(tilt) << " deg, "
+        << (face.fold_deg > 0.0 ? "fold " + std::to_string(std::lround(face.fold_deg)) + " deg, " : "")
+        << face.support.size() << " points, " << (face.rgb_outline ? "RGB" : "depth")
         << " outline: " << (k < trace.verdicts.size() ? trace.verdicts[k] : "?") << '\n';
   }
 }

@@ -38,6 +38,7 @@ struct EdgeFitOptions {
   double border_offset_m = 0.010;   ///< the outline's surroundings are read this far outside it
   double border_height_m = 0.015;   ///< a surrounding point this far above the face's plane is higher
   double floor_parallel_chi2 = 25.0;  ///< a plane this consistent with the bin floor's normal takes it (0 = never)
+  double fold_chi2 = 300.0;           ///< two parts of a face whose planes differ this surely are folded (0 = never)
   double inward_check_m = 0.007;      ///< a side moved further inside the depth rectangle must leave depth off the face
   double inward_tolerance_m = 0.006;  ///< depth behind such a side this near the face's plane is still the face
   double raised_height_m = 0.030;     ///< depth this far above / below the face inside it is not the face
@@ -89,6 +90,13 @@ struct EdgeFitOptions {
             "returns make the residuals understate it: 25 (a 5-sigma tilt) rather than the 99.9 % point 13.8. "
             "0 = always keep the measured normal.",
             schema::range(0.0, 100.0));
+    v.field("fold_chi2", fold_chi2,
+            "The refit's points are cut in two along each side's direction (at a third, half and two thirds) and "
+            "a plane fitted to each part: where the two tilts differ by this chi-square (2 dof, from the parts' "
+            "own residuals), the angle between them is the face's fold (ranking.max_fold_deg). A region grown "
+            "over a box's ridge (its top and its end face, each 45 deg) fits one level plane whose residuals the "
+            "single-frame noise (~13 mm) hides; its halves do not. 0 = never measured.",
+            schema::range(0.0, 1000.0));
     v.field("inward_check_m", inward_check_m,
             "A side moved further than this inside the depth rectangle must leave depth off the face's plane "
             "behind it; where the depth there is still the face, the line was a tape or print edge and the side is "

@@ -23,6 +23,7 @@ struct Face {
   double higher_border = 0.0;                 ///< share of the outline against a surface higher than the face
   double raised_share = 0.0;                  ///< share of the depth points inside it well above its plane
   std::optional<double> sunken_share;         ///< share of them well below it (seen through a hole); unset: not read
+  double fold_deg = 0.0;                      ///< angle between the planes of two parts of it that surely differ
   std::vector<Eigen::Vector3f> support;       ///< the plane's inlier points (base frame)
   std::vector<cv::Point2f> mask_rgb_polygon;  ///< outline in RGB pixels
 };

@@ -32,6 +32,7 @@ struct RankingOptions {
   double min_cup_support = 0.5;        ///< share of the face's point density that must lie under the cup
   int min_box_points = 30;             ///< fewer depth points make noise or a wall edge, not a box
   double max_higher_border = 0.25;     ///< a face with more of its outline against higher surfaces may be hidden
+  double max_fold_deg = 20.0;          ///< a face whose parts' planes differ more is two faces (a box's ridge)
   double max_raised_share = 0.08;      ///< a face with more of its points well above it carries something
   double max_sunken_share = 0.03;      ///< an image-outlined face with fewer points below it lost its depth, no hole
 
@@ -71,6 +72,11 @@ struct RankingOptions {
             "A face with fewer depth points is noise or a piece of wall, not a box: it is not counted in boxes_seen "
             "(so an emptied bin answers EMPTY).",
             schema::range(0, 100000));
+    v.field("max_fold_deg", max_fold_deg,
+            "A face whose two parts lie on planes this far apart (deg; measured by the edge fit, "
+            "perception.fast.edge_fit.fold_chi2) spans two faces of one box, such as the top and end face of a box "
+            "standing on an edge, and its one plane is neither: it is not offered. 90 = never refused.",
+            schema::range(0.0, 90.0));
     v.field("max_higher_border", max_higher_border,
             "A face with more than this share of its outline against a higher surface may be partly hidden or have "
             "a box on it: offered only when no other face is (1 = off).",
