@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <numeric>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -67,7 +68,51 @@ struct WeightedPlane {
   double variance = 0.0;  ///< of a unit-weight residual
 };
 
-/// Weighted plane through depth points whose noise lies along their sensor rays.
+/// Sums over weighted depth points from which their plane follows: a part's sums are the whole's
+/// minus the rest's, so the parts of a face are fitted without a pass over their points each.
+/// Offsets d are taken from a common origin near the points (precision of the second moments).
+struct PlaneSums {
+  int count = 0;
+  double weight = 0.0;                                       ///< sum of w
+  Eigen::Vector3d weighted = Eigen::Vector3d::Zero();        ///< sum of w d
+  Eigen::Matrix3d weighted_outer = Eigen::Matrix3d::Zero();  ///< sum of w d d^T
+  Eigen::Vector3d plain = Eigen::Vector3d::Zero();           ///< sum of d
+  Eigen::Matrix3d plain_outer = Eigen::Matrix3d::Zero();     ///< sum of d d^T
+  Eigen::Matrix3d rays = Eigen::Matrix3d::Zero();            ///< normal equations of the inverse-depth fit
+  Eigen::Vector3d rays_rhs = Eigen::Vector3d::Zero();
+
+  void add(const WeightedPoint& q, const Eigen::Vector3d& origin, const Transform& T_depth_base) {
+    const Eigen::Vector3d d = q.p - origin;
+    ++count;
+    weight += q.w;
+    weighted += q.w * d;
+    weighted_outer += q.w * d * d.transpose();
+    plain += d;
+    plain_outer += d * d.transpose();
+    const Eigen::Vector3d c = T_depth_base * q.p;
+    if (c.z() <= 0.0) return;
+    const Eigen::Vector3d ray(c.x() / c.z(), c.y() / c.z(), 1.0);
+    const double z2 = c.z() * c.z();
+    const double w = q.w * z2 * z2;
+    rays += w * ray * ray.transpose();
+    rays_rhs += w * ray / c.z();
+  }
+
+  PlaneSums minus(const PlaneSums& part) const {
+    PlaneSums rest = *this;
+    rest.count -= part.count;
+    rest.weight -= part.weight;
+    rest.weighted -= part.weighted;
+    rest.weighted_outer -= part.weighted_outer;
+    rest.plain -= part.plain;
+    rest.plain_outer -= part.plain_outer;
+    rest.rays -= part.rays;
+    rest.rays_rhs -= part.rays_rhs;
+    return rest;
+  }
+};
+
+/// Weighted plane through depth points whose noise lies along their sensor rays, from their sums.
 ///
 /// A principal-component (total least squares) fit assumes isotropic noise; on a
 /// small face the ToF's range noise (about 1 cm at 1.2 m) is as large as the
@@ -76,28 +121,14 @@ struct WeightedPlane {
 /// in inverse depth: 1/z = (n_x x/z + n_y y/z + n_z) / c, with the ray
 /// coordinates x/z, y/z free of range noise; a weighted least-squares fit of
 /// 1/z (variance var(z) / z^4) gives the plane without the tilt bias.
-WeightedPlane weighted_plane(const std::vector<WeightedPoint>& points, const Eigen::Vector3d& up,
-                             const Transform& T_depth_base) {
+WeightedPlane plane_from_sums(const PlaneSums& sums, const Eigen::Vector3d& origin, const Eigen::Vector3d& up,
+                              const Transform& T_depth_base) {
   WeightedPlane out;
-  double total = 0.0;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d normal_matrix = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
-  for (const auto& q : points) {
-    total += q.w;
-    mean += q.w * q.p;
-    const Eigen::Vector3d c = T_depth_base * q.p;
-    if (c.z() <= 0.0) continue;
-    const Eigen::Vector3d ray(c.x() / c.z(), c.y() / c.z(), 1.0);
-    const double z2 = c.z() * c.z();
-    const double w = q.w * z2 * z2;
-    normal_matrix += w * ray * ray.transpose();
-    rhs += w * ray / c.z();
-  }
-  if (points.size() < 3 || total <= 0.0) return out;
-  mean /= total;
-  const Eigen::LDLT<Eigen::Matrix3d> solver(normal_matrix);
-  const Eigen::Vector3d n_over_c = solver.solve(rhs);
+  if (sums.count < 3 || sums.weight <= 0.0) return out;
+  const Eigen::Vector3d mean_offset = sums.weighted / sums.weight;
+  const Eigen::Vector3d mean = origin + mean_offset;
+  const Eigen::LDLT<Eigen::Matrix3d> solver(sums.rays);
+  const Eigen::Vector3d n_over_c = solver.solve(sums.rays_rhs);
   if (solver.info() != Eigen::Success || !n_over_c.allFinite() || n_over_c.norm() < 1e-9) return out;
   Eigen::Vector3d normal = (T_depth_base.linear().transpose() * n_over_c).normalized();
   if (normal.dot(up) < 0.0) normal = -normal;
@@ -106,29 +137,40 @@ WeightedPlane weighted_plane(const std::vector<WeightedPoint>& points, const Eig
   const Eigen::Vector3d foot = T_depth_base.inverse() * foot_cam;
   out.plane.normal = normal;
   out.plane.centroid = mean - normal * normal.dot(mean - foot);
-  out.plane.inliers = static_cast<int>(points.size());
+  out.plane.inliers = sums.count;
   // In-plane axes: any orthonormal pair; the long one of the spread reads best in a trace.
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  for (const auto& q : points) covariance += q.w * (q.p - mean) * (q.p - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread(covariance / total);
+  const Eigen::Matrix3d covariance = sums.weighted_outer / sums.weight - mean_offset * mean_offset.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spread(covariance);
   Eigen::Vector3d e1 = spread.eigenvectors().col(2);
   e1 -= normal * normal.dot(e1);
   if (e1.norm() < 1e-9) e1 = normal.unitOrthogonal();
   out.e1 = e1.normalized();
   out.e2 = normal.cross(out.e1);
-  double unbiased = 0.0;
-  double plain = 0.0;
-  for (const auto& q : points) {
-    const Eigen::Vector3d d = q.p - out.plane.centroid;
-    const double r = normal.dot(d);
-    unbiased += q.w * r * r;
-    plain += r * r;
-    const Eigen::Vector2d in_plane(out.e1.dot(d), out.e2.dot(d));
-    out.moments += q.w * in_plane * in_plane.transpose();
-  }
-  out.variance = unbiased / std::max<double>(1.0, static_cast<double>(points.size()) - 3.0);
-  out.plane.rms_m = std::sqrt(plain / static_cast<double>(points.size()));
+  // Second moments about the plane's centroid, from those about the origin.
+  const Eigen::Vector3d k = out.plane.centroid - origin;
+  const Eigen::Matrix3d about_weighted = sums.weighted_outer - sums.weighted * k.transpose() -
+                                         k * sums.weighted.transpose() + sums.weight * k * k.transpose();
+  const Eigen::Matrix3d about_plain = sums.plain_outer - sums.plain * k.transpose() - k * sums.plain.transpose() +
+                                      static_cast<double>(sums.count) * k * k.transpose();
+  Eigen::Matrix<double, 2, 3> in_plane;
+  in_plane.row(0) = out.e1.transpose();
+  in_plane.row(1) = out.e2.transpose();
+  out.moments = in_plane * about_weighted * in_plane.transpose();
+  const double unbiased = std::max(0.0, normal.dot(about_weighted * normal));
+  const double plain = std::max(0.0, normal.dot(about_plain * normal));
+  out.variance = unbiased / std::max<double>(1.0, static_cast<double>(sums.count) - 3.0);
+  out.plane.rms_m = std::sqrt(plain / static_cast<double>(sums.count));
   return out;
+}
+
+/// The weighted plane of `points` (see plane_from_sums).
+WeightedPlane weighted_plane(const std::vector<WeightedPoint>& points, const Eigen::Vector3d& up,
+                             const Transform& T_depth_base) {
+  if (points.empty()) return {};
+  const Eigen::Vector3d origin = points.front().p;
+  PlaneSums sums;
+  for (const auto& q : points) sums.add(q, origin, T_depth_base);
+  return plane_from_sums(sums, origin, up, T_depth_base);
 }
 
 /// Weighted plane, refitted without residuals beyond `sigma` of their own expected noise.
@@ -176,25 +218,38 @@ Tilt tilt_in(const WeightedPlane& fit, const Eigen::Vector3d& e1, const Eigen::V
 /// third, half and two thirds) whose tilts differ by at least `min_chi2`; 0 when no cut does.
 double fold_deg(const std::vector<WeightedPoint>& points, const WeightedPlane& whole, const Eigen::Matrix3d& axes,
                 double min_chi2, const Transform& T_depth_base) {
-  constexpr std::size_t kMinPart = 12;
-  if (min_chi2 <= 0.0 || points.size() < 2 * kMinPart) return 0.0;
+  constexpr int kMinPart = 12;
+  if (min_chi2 <= 0.0 || points.size() < 2 * static_cast<std::size_t>(kMinPart)) return 0.0;
   const Eigen::Vector3d& n = whole.plane.normal;
+  const Eigen::Vector3d origin = points.front().p;
+  PlaneSums all;
+  for (const auto& q : points) all.add(q, origin, T_depth_base);
   double fold = 0.0;
   std::vector<double> along(points.size());
-  std::vector<WeightedPoint> low, high;
+  std::vector<std::size_t> order(points.size());
   for (int axis = 0; axis < 2; ++axis) {
     const Eigen::Vector3d direction = axes.col(axis);
     for (std::size_t k = 0; k < points.size(); ++k) along[k] = direction.dot(points[k].p);
-    std::vector<double> sorted = along;
-    std::sort(sorted.begin(), sorted.end());
-    for (const double share : {1.0 / 3.0, 0.5, 2.0 / 3.0}) {
-      const double cut = sorted[static_cast<std::size_t>(share * static_cast<double>(sorted.size() - 1))];
-      low.clear();
-      high.clear();
-      for (std::size_t k = 0; k < points.size(); ++k) (along[k] <= cut ? low : high).push_back(points[k]);
-      if (low.size() < kMinPart || high.size() < kMinPart) continue;
-      const WeightedPlane a = weighted_plane(low, n, T_depth_base);
-      const WeightedPlane b = weighted_plane(high, n, T_depth_base);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return along[a] < along[b]; });
+    // Each cut keeps the points at or below the value a third, half and two thirds up the order.
+    std::array<std::size_t, 3> low_counts{};
+    const std::array<double, 3> shares{1.0 / 3.0, 0.5, 2.0 / 3.0};
+    for (std::size_t c = 0; c < shares.size(); ++c) {
+      const double cut = along[order[static_cast<std::size_t>(shares[c] * static_cast<double>(points.size() - 1))]];
+      low_counts[c] =
+          static_cast<std::size_t>(std::upper_bound(order.begin(), order.end(), cut,
+                                                    [&](double value, std::size_t i) { return value < along[i]; }) -
+                                   order.begin());
+    }
+    PlaneSums low;
+    std::size_t taken = 0;
+    for (const std::size_t low_count : low_counts) {
+      for (; taken < low_count; ++taken) low.add(points[order[taken]], origin, T_depth_base);
+      const PlaneSums high = all.minus(low);
+      if (low.count < kMinPart || high.count < kMinPart) continue;
+      const WeightedPlane a = plane_from_sums(low, origin, n, T_depth_base);
+      const WeightedPlane b = plane_from_sums(high, origin, n, T_depth_base);
       if (a.plane.inliers == 0 || b.plane.inliers == 0) continue;
       if (std::abs(a.moments.determinant()) < 1e-18 || std::abs(b.moments.determinant()) < 1e-18) continue;
       const Tilt ta = tilt_in(a, whole.e1, whole.e2, n);
