@@ -1,5 +1,6 @@
 #include "binpick/vision/face.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -29,6 +30,29 @@ Plane fit_plane(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3
   plane.centroid = mean;
   plane.rms_m = std::sqrt(std::max(0.0, solver.eigenvalues()(0)));
   return plane;
+}
+
+std::optional<cv::Rect> bin_rect_in_image(const CameraIntrinsics& camera, const Transform& T_camera_bin,
+                                          const BinGeometry& bin, double margin_m) {
+  double u_lo = 1e9, v_lo = 1e9, u_hi = -1e9, v_hi = -1e9;
+  for (int corner = 0; corner < 8; ++corner) {
+    const double sx = corner & 1 ? 1.0 : -1.0;
+    const double sy = corner & 2 ? 1.0 : -1.0;
+    const Eigen::Vector3d p(sx * (0.5 * bin.size.x() + margin_m), sy * (0.5 * bin.size.y() + margin_m),
+                            corner & 4 ? bin.size.z() : 0.0);
+    const Eigen::Vector3d q = T_camera_bin * p;
+    if (q.z() <= 0.0) return std::nullopt;
+    const Eigen::Vector2d uv = camera.project(q);
+    u_lo = std::min(u_lo, uv.x());
+    v_lo = std::min(v_lo, uv.y());
+    u_hi = std::max(u_hi, uv.x());
+    v_hi = std::max(v_hi, uv.y());
+  }
+  const cv::Rect box(cv::Point(static_cast<int>(std::floor(u_lo)), static_cast<int>(std::floor(v_lo))),
+                     cv::Point(static_cast<int>(std::ceil(u_hi)) + 1, static_cast<int>(std::ceil(v_hi)) + 1));
+  const cv::Rect clipped = box & cv::Rect(0, 0, camera.width, camera.height);
+  if (clipped.area() <= 0) return std::nullopt;
+  return clipped;
 }
 
 Transform rgb_from_base(const CellCalibration& calibration) {

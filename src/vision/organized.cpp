@@ -69,26 +69,11 @@ BinCrop::BinCrop(const BinCropOptions& options, const CellCalibration& calibrati
   BinCropOptions checked = options;
   schema::validate(checked, "perception.fast.bin_crop");
   if (!options.enabled || !calibration.bin || calibration.depth.fx <= 0.0) return;
-  const BinGeometry& bin = *calibration.bin;
-  const Transform T_depth_bin = calibration.T_base_depth.inverse() * bin.T_base_bin;
-  double u_lo = 1e9, v_lo = 1e9, u_hi = -1e9, v_hi = -1e9;
-  for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d p((corner & 1 ? 0.5 : -0.5) * bin.size.x() + (corner & 1 ? 1.0 : -1.0) * options.margin_m,
-                            (corner & 2 ? 0.5 : -0.5) * bin.size.y() + (corner & 2 ? 1.0 : -1.0) * options.margin_m,
-                            corner & 4 ? bin.size.z() : 0.0);
-    const Eigen::Vector3d q = T_depth_bin * p;
-    if (q.z() <= 0.0) return;  // the bin reaches behind the sensor: no rectangle says what it sees
-    const Eigen::Vector2d uv = calibration.depth.project(q);
-    u_lo = std::min(u_lo, uv.x());
-    v_lo = std::min(v_lo, uv.y());
-    u_hi = std::max(u_hi, uv.x());
-    v_hi = std::max(v_hi, uv.y());
-  }
-  const cv::Rect box(cv::Point(static_cast<int>(std::floor(u_lo)), static_cast<int>(std::floor(v_lo))),
-                     cv::Point(static_cast<int>(std::ceil(u_hi)) + 1, static_cast<int>(std::ceil(v_hi)) + 1));
-  const cv::Rect clipped = box & roi_;
-  if (clipped.area() == 0) return;
-  roi_ = clipped;
+  const std::optional<cv::Rect> bin =
+      bin_rect_in_image(calibration.depth, calibration.T_base_depth.inverse() * calibration.bin->T_base_bin,
+                        *calibration.bin, options.margin_m);
+  if (!bin) return;  // the bin reaches behind the sensor, or out of its view: no rectangle says what it sees
+  roi_ = *bin;
   whole_frame_ = false;
 }
 

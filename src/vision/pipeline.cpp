@@ -16,24 +16,9 @@ namespace binpick::vision {
 cv::Rect bin_roi_in_rgb(const CellCalibration& calibration) {
   const cv::Rect whole(0, 0, calibration.rgb.width, calibration.rgb.height);
   if (!calibration.bin || calibration.rgb.fx <= 0.0) return whole;
-  const BinGeometry& bin = *calibration.bin;
-  const Transform T_rgb_bin = rgb_from_base(calibration) * bin.T_base_bin;
-  double u_lo = 1e9, v_lo = 1e9, u_hi = -1e9, v_hi = -1e9;
-  for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d p((corner & 1 ? 0.5 : -0.5) * bin.size.x(), (corner & 2 ? 0.5 : -0.5) * bin.size.y(),
-                            corner & 4 ? bin.size.z() : 0.0);
-    const Eigen::Vector3d q = T_rgb_bin * p;
-    if (q.z() <= 0.0) return whole;
-    const Eigen::Vector2d uv = calibration.rgb.project(q);
-    u_lo = std::min(u_lo, uv.x());
-    v_lo = std::min(v_lo, uv.y());
-    u_hi = std::max(u_hi, uv.x());
-    v_hi = std::max(v_hi, uv.y());
-  }
-  const cv::Rect box(cv::Point(static_cast<int>(std::floor(u_lo)), static_cast<int>(std::floor(v_lo))),
-                     cv::Point(static_cast<int>(std::ceil(u_hi)) + 1, static_cast<int>(std::ceil(v_hi)) + 1));
-  const cv::Rect clipped = box & whole;
-  return clipped.area() > 0 ? clipped : whole;
+  const std::optional<cv::Rect> bin = bin_rect_in_image(
+      calibration.rgb, rgb_from_base(calibration) * calibration.bin->T_base_bin, *calibration.bin, 0.0);
+  return bin ? *bin : whole;
 }
 
 using detail::for_each_index;

@@ -40,6 +40,12 @@ struct Plane {
 /// Least-squares plane (PCA) of points; the normal is turned towards `up`.
 Plane fit_plane(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& up);
 
+/// The image rectangle holding the bin's inner box (floor and rim corners), grown by `margin_m` on
+/// all four sides, as `camera` at `T_camera_bin` sees it, clipped to the image; nullopt when a
+/// corner lies behind the camera or nothing of it is in the image.
+std::optional<cv::Rect> bin_rect_in_image(const CameraIntrinsics& camera, const Transform& T_camera_bin,
+                                          const BinGeometry& bin, double margin_m);
+
 /// The robot base frame as seen from the cell's RGB camera.
 Transform rgb_from_base(const CellCalibration& calibration);
 
