@@ -59,8 +59,8 @@ double percentile(std::vector<double> v, double q) {
 
 void BM_Fast(benchmark::State& state) { run_profile(state, "fast"); }
 void BM_Paper(benchmark::State& state) { run_profile(state, "paper"); }
-BENCHMARK(BM_Fast)->Unit(benchmark::kMillisecond)->Iterations(50);
-BENCHMARK(BM_Paper)->Unit(benchmark::kMillisecond)->Iterations(15);
+BENCHMARK(BM_Fast)->Unit(benchmark::kMillisecond)->Iterations(250);
+BENCHMARK(BM_Paper)->Unit(benchmark::kMillisecond)->Iterations(25);
 
 }  // namespace
 
