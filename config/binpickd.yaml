@@ -399,6 +399,10 @@ perception:
       enabled: true
       # Grey levels a seam is darker than both its sides. [1 to 255]
       min_valley: 18
+      # Or levels of one colour channel (B, G or R) a seam is darker or brighter than both its
+      # sides: between two boxes pressed together the gap can show the floor, as bright as the boxes
+      # but of another hue. A tape's or a print's edge differs from one side only. [1 to 255]
+      min_colour_valley: 50
       # The seam's sides are sampled this far from it (m). [0.0005 to 0.05]
       valley_offset_m: 0.003
       # Share of the lines across the face on which the seam must be seen: print running over the
@@ -420,6 +424,11 @@ perception:
       # barcode or a print pattern, not in the gap between two boxes (which has a few: into the gap
       # and out of it), and is not cut. [0 to 1000]
       max_pattern_changes: 8
+      # A colour line (min_colour_valley) is a seam on a sample line only where the face's depth
+      # points lie this far on both sides of it (m, about a ToF pixel; 0 = not checked): the edge of
+      # a higher box lying over the face, its side seen as a band, has the face on one side only. [0
+      # to 0.1]
+      support_offset_m: 0.008
     # Face rectangles snapped to the box edges in the RGB image, plane refitted inside.
     edge_fit:
       # Snap each face rectangle to the box edges in the RGB image and refit its plane.

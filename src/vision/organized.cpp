@@ -8,7 +8,9 @@
 #include <limits>
 #include <optional>
 
+#include "image_sampling.hpp"
 #include "parallel.hpp"
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace binpick::vision {
@@ -763,25 +765,6 @@ Face FaceOutliner::outline(const OrganizedCloud& cloud, const std::vector<int>& 
 SeamSplitter::SeamSplitter(const SeamSplitOptions& options, const CellCalibration& calibration)
     : options_(options), calibration_(calibration), T_rgb_base_(rgb_from_base(calibration)) {}
 
-namespace {
-
-/// Bilinear grey level (mean of B, G, R) at a sub-pixel position; -1 outside the image.
-double grey_at(const cv::Mat& bgr, double u, double v) {
-  if (u < 0.0 || v < 0.0 || u >= bgr.cols - 1 || v >= bgr.rows - 1) return -1.0;
-  const int u0 = static_cast<int>(u);
-  const int v0 = static_cast<int>(v);
-  const double fu = u - u0;
-  const double fv = v - v0;
-  const auto grey = [&](int uu, int vv) {
-    const cv::Vec3b& p = bgr.at<cv::Vec3b>(vv, uu);
-    return (p[0] + p[1] + p[2]) / 3.0;
-  };
-  return (1 - fu) * (1 - fv) * grey(u0, v0) + fu * (1 - fv) * grey(u0 + 1, v0) + (1 - fu) * fv * grey(u0, v0 + 1) +
-         fu * fv * grey(u0 + 1, v0 + 1);
-}
-
-}  // namespace
-
 bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, double& position, double& strength) const {
   // Along `axis` (0 = long side x, 1 = short side y) every millimetre; across it a set of lines.
   const double along = axis == 0 ? face.length_m : face.width_m;
@@ -794,7 +777,11 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
   constexpr int kLines = 15;
   const int steps = static_cast<int>(along / kStep);
   const int offset = std::max(1, static_cast<int>(std::lround(options_.valley_offset_m / kStep)));
-  std::vector<double> profile(static_cast<std::size_t>(steps * kLines), -1.0);  // -1: off the image
+  // B, G, R of each sample, channel by channel; a negative grey marks a sample off the image.
+  const auto samples = static_cast<std::size_t>(steps * kLines);
+  std::array<std::vector<float>, 3> channels{std::vector<float>(samples, 0.0f), std::vector<float>(samples, 0.0f),
+                                             std::vector<float>(samples, 0.0f)};
+  std::vector<float> greys(samples, -1.0f);
   // The sample lines run over the middle 80 % of the face, `across` its extent.
   const auto line_offset = [&](int line) { return (-0.4 + 0.8 * line / (kLines - 1)) * across; };
   // Each line is projected every kKnot samples and taken as straight in between: over 8 mm the
@@ -812,7 +799,11 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
       for (int k = k0; k <= k1; ++k) {
         const double f = k1 > k0 ? static_cast<double>(k - k0) / (k1 - k0) : 0.0;
         const Eigen::Vector2d uv = uv0 + (uv1 - uv0) * f;
-        profile[static_cast<std::size_t>(line * steps + k)] = grey_at(bgr, uv.x(), uv.y());
+        std::array<float, 3> colour;
+        if (!detail::colour_at(bgr, cv::Point2d(uv.x(), uv.y()), colour)) continue;
+        const auto i = static_cast<std::size_t>(line * steps + k);
+        for (std::size_t ch = 0; ch < 3; ++ch) channels[ch][i] = colour[ch];
+        greys[i] = (colour[0] + colour[1] + colour[2]) / 3.0f;
       }
     }
   }
@@ -823,20 +814,103 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
   const double max_slope = std::tan(options_.max_slope_deg * kDegToRad);
   const double slope_step = 0.5 * kStep / (0.8 * across);  // half a sample across the whole span
   const int slope_count = static_cast<int>(std::floor(max_slope / slope_step));
+  // Where the face's depth points lie, on a grid of kCell over its rectangle (grown by a cell, the
+  // ToF's pixels being ~6.5 mm apart): a colour line between two boxes of one height has the face
+  // on both sides, the edge of a higher box lying over the face (its side seen as a band of another
+  // colour) has it on one. A dark line needs no such check (a shadow is darker than a box side).
+  // Built when the first colour line is seen; without support points every sample counts.
+  constexpr double kCell = 0.005;
+  const int cells_along = static_cast<int>(std::ceil(along / kCell)) + 1;
+  const int cells_across = static_cast<int>(std::ceil(across / kCell)) + 1;
+  const int side_cells = static_cast<int>(std::lround(options_.support_offset_m / kCell));
+  std::vector<std::uint8_t> occupied;
+  const auto build_occupancy = [&] {
+    std::vector<std::uint8_t> seen(static_cast<std::size_t>(cells_along * cells_across), 0);
+    for (const Eigen::Vector3f& point : face.support) {
+      const Eigen::Vector3d d = point.cast<double>() - c;
+      const int i = static_cast<int>(std::floor((d.dot(a) + along / 2.0) / kCell));
+      const int j = static_cast<int>(std::floor((d.dot(b) + across / 2.0) / kCell));
+      if (i >= 0 && i < cells_along && j >= 0 && j < cells_across) {
+        seen[static_cast<std::size_t>(j * cells_along + i)] = 1;
+      }
+    }
+    occupied.assign(seen.size(), 0);
+    for (int j = 0; j < cells_across; ++j) {
+      for (int i = 0; i < cells_along; ++i) {
+        bool any = false;
+        for (int jj = std::max(0, j - 1); jj <= std::min(cells_across - 1, j + 1) && !any; ++jj) {
+          for (int ii = std::max(0, i - 1); ii <= std::min(cells_along - 1, i + 1) && !any; ++ii) {
+            any = seen[static_cast<std::size_t>(jj * cells_along + ii)] != 0;
+          }
+        }
+        occupied[static_cast<std::size_t>(j * cells_along + i)] = any ? 1 : 0;
+      }
+    }
+  };
+  const auto face_on_both_sides = [&](int line, int at) {
+    if (face.support.empty() || side_cells == 0) return true;
+    if (occupied.empty()) build_occupancy();
+    const int i = static_cast<int>(std::floor(((at + 0.5) * kStep) / kCell));
+    const int j = static_cast<int>(std::floor((line_offset(line) + across / 2.0) / kCell));
+    const auto on = [&](int ii) {
+      return ii >= 0 && ii < cells_along && j >= 0 && j < cells_across &&
+             occupied[static_cast<std::size_t>(j * cells_along + ii)] != 0;
+    };
+    return on(i - side_cells) && on(i + side_cells);
+  };
   // The valley at each sample of each line, once for all slopes: how much darker than the
   // darker side the darkest of the three centre samples is (so a seam between samples is not
-  // missed); -inf where it is shallower than min_valley or a sample is off the image.
+  // missed). Where it is shallower, how far the centre samples differ from both sides in the
+  // channel where they differ most, darker or brighter than both, scaled to the grey threshold:
+  // the gap between two boxes pressed together can show the floor, as bright as the boxes but of
+  // another hue; the edge of a tape or a print, one side's colour running on, differs from one
+  // side only. -inf where neither reaches min_valley or a sample is off the image.
   const double not_a_valley = -std::numeric_limits<double>::infinity();
-  std::vector<double> valleys(profile.size(), not_a_valley);
+  const auto colour_scale = static_cast<float>(options_.min_valley / options_.min_colour_valley);
+  std::vector<double> valleys(samples, not_a_valley);
+  std::vector<float> line_contrast(static_cast<std::size_t>(steps));
   for (int line = 0; line < kLines; ++line) {
-    const double* row = &profile[static_cast<std::size_t>(line * steps)];
+    const auto first_sample = static_cast<std::size_t>(line * steps);
+    // The colour line's contrast at every sample, channel by channel (branch-free: vectorised).
+    std::fill(line_contrast.begin(), line_contrast.end(), 0.0f);
+    for (const std::vector<float>& channel : channels) {
+      const float* x = channel.data() + first_sample;
+      float* most = line_contrast.data();
+      int at = offset;
+#if CV_SIMD128
+      // Four samples at a time (OpenCV's universal intrinsics); the scalar loop below takes the rest.
+      for (; at + offset + cv::v_float32x4::nlanes <= steps; at += cv::v_float32x4::nlanes) {
+        const cv::v_float32x4 before = cv::v_load(x + at - 1), here = cv::v_load(x + at),
+                              after = cv::v_load(x + at + 1);
+        const cv::v_float32x4 l = cv::v_load(x + at - offset), r = cv::v_load(x + at + offset);
+        const cv::v_float32x4 darkest = cv::v_min(cv::v_min(before, here), after);
+        const cv::v_float32x4 brightest = cv::v_max(cv::v_max(before, here), after);
+        const cv::v_float32x4 contrast = cv::v_max(cv::v_min(l, r) - darkest, brightest - cv::v_max(l, r));
+        cv::v_store(most + at, cv::v_max(cv::v_load(most + at), contrast));
+      }
+#endif
+      for (; at + offset < steps; ++at) {
+        const float darkest = std::min(std::min(x[at - 1], x[at]), x[at + 1]);
+        const float brightest = std::max(std::max(x[at - 1], x[at]), x[at + 1]);
+        const float l = x[at - offset], r = x[at + offset];
+        const float contrast = std::max(std::min(l, r) - darkest, brightest - std::max(l, r));
+        most[at] = std::max(most[at], contrast);
+      }
+    }
+    const float* row = &greys[first_sample];
     for (int at = offset; at + offset < steps; ++at) {
-      const double centre = std::min({row[at - 1], row[at], row[at + 1]});
-      const double left = row[at - offset];
-      const double right = row[at + offset];
-      if (centre < 0.0 || left < 0.0 || right < 0.0) continue;
-      const double valley = std::min(left, right) - centre;
-      if (valley >= options_.min_valley) valleys[static_cast<std::size_t>(line * steps + at)] = valley;
+      const float centre = std::min({row[at - 1], row[at], row[at + 1]});
+      const float left = row[at - offset];
+      const float right = row[at + offset];
+      if (centre < 0.0f || left < 0.0f || right < 0.0f) continue;
+      const std::size_t i = first_sample + static_cast<std::size_t>(at);
+      const auto valley = static_cast<double>(std::min(left, right) - centre);
+      const auto colour_valley = static_cast<double>(line_contrast[static_cast<std::size_t>(at)] * colour_scale);
+      if (valley >= options_.min_valley) {
+        valleys[i] = valley;
+      } else if (colour_valley >= options_.min_valley && face_on_both_sides(line, at)) {
+        valleys[i] = colour_valley;
+      }
     }
   }
   // Strong grey changes (at least min_valley from one sample to the next) along each line, as
@@ -844,17 +918,17 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
   // pattern many.
   std::vector<int> changes(static_cast<std::size_t>((steps + 1) * kLines), 0);
   for (int line = 0; line < kLines; ++line) {
-    const double* row = &profile[static_cast<std::size_t>(line * steps)];
+    const float* row = &greys[static_cast<std::size_t>(line * steps)];
     int* count = &changes[static_cast<std::size_t>(line * (steps + 1))];
     for (int at = 0; at < steps; ++at) {
-      const bool strong = at + 1 < steps && row[at] >= 0.0 && row[at + 1] >= 0.0 &&
-                          std::abs(row[at + 1] - row[at]) >= options_.min_valley;
+      const bool strong = at + 1 < steps && row[at] >= 0.0f && row[at + 1] >= 0.0f &&
+                          static_cast<double>(std::abs(row[at + 1] - row[at])) >= options_.min_valley;
       count[at + 1] = count[at] + (strong ? 1 : 0);
     }
   }
   const int window = static_cast<int>(std::lround(options_.pattern_window_m / kStep));
   // Each sample's count of strong changes within the window, once for all slopes.
-  std::vector<int> pattern(profile.size());
+  std::vector<int> pattern(samples);
   for (int line = 0; line < kLines; ++line) {
     const int* count = &changes[static_cast<std::size_t>(line * (steps + 1))];
     for (int at = 0; at < steps; ++at) {

@@ -1,7 +1,8 @@
 // SeamSplitter: one depth face over two boxes of the same height is cut along
 // the dark seam between them, also when the face's axes (from a coarse depth
 // outline) cross the seam a few degrees obliquely or dark print hides part of
-// it, and not along the bars of a barcode printed across one box.
+// it, and not along the bars of a barcode printed across one box; a line of
+// another hue as bright as the boxes is a seam too, a band's edge is not.
 #include <cmath>
 
 #include "synthetic_scene.hpp"
@@ -90,11 +91,11 @@ TEST(SeamSplit, LeavesASingleBoxWhole) {
 namespace binpick::vision {
 namespace {
 
-/// Paints dark bars across the face (running along its y axis) at the x offsets (m) and widths given,
-/// as a barcode across the box: polygons of the bars' corners projected into the colour image. The
-/// bars reach from `across.first` to `across.second` of the face's width, both from its centre.
+/// Paints bars across the face (running along its y axis) at the x offsets (m) and widths given, dark
+/// unless told, as a barcode across the box: polygons of the bars' corners projected into the colour
+/// image. The bars reach from `across.first` to `across.second` of the face's width, both from its centre.
 void paint_bars(Scene& scene, const Face& face, const std::vector<std::pair<double, double>>& bars,
-                std::pair<double, double> across = {-0.45, 0.45}) {
+                std::pair<double, double> across = {-0.45, 0.45}, const cv::Scalar& colour = {20, 20, 20}) {
   const Transform T_rgb_base = rgb_from_base(scene.calibration);
   const Eigen::Vector3d x = face.T_base_face.linear().col(0);
   const Eigen::Vector3d y = face.T_base_face.linear().col(1);
@@ -108,7 +109,7 @@ void paint_bars(Scene& scene, const Face& face, const std::vector<std::pair<doub
           project_to_rgb(scene.calibration.rgb, T_rgb_base, c + x * (at + dx * width) + y * (dy * face.width_m), uv));
       corners.emplace_back(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
     }
-    cv::fillConvexPoly(scene.frames.rgb.bgr, corners, cv::Scalar(20, 20, 20));
+    cv::fillConvexPoly(scene.frames.rgb.bgr, corners, colour);
   }
 }
 
@@ -144,6 +145,70 @@ TEST(SeamSplit, ADarkBarAmongTheBarsOfABarcodeIsNoSeam) {
   SeamSplitOptions no_pattern_check;
   no_pattern_check.max_pattern_changes = 1000;
   EXPECT_EQ(SeamSplitter(no_pattern_check, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 2U);
+}
+
+/// The box's colour at the face's centre, with blue and red moved apart by `shift` (the grey level kept).
+cv::Scalar other_hue_as_bright(const Scene& scene, const Face& face, double shift) {
+  Eigen::Vector2d uv;
+  EXPECT_TRUE(
+      project_to_rgb(scene.calibration.rgb, rgb_from_base(scene.calibration), face.T_base_face.translation(), uv));
+  const cv::Vec3b box = scene.frames.rgb.bgr.at<cv::Vec3b>(static_cast<int>(uv.y()), static_cast<int>(uv.x()));
+  EXPECT_GE(box[2], shift) << "the box's red leaves no room for the shift";
+  EXPECT_LE(box[0] + shift, 255.0) << "the box's blue leaves no room for the shift";
+  return {box[0] + shift, static_cast<double>(box[1]), box[2] - shift};
+}
+
+TEST(SeamSplit, AGapShowingAnotherHueAsBrightAsTheBoxesIsASeam) {
+  // Boxes pressed together: the floor seen through the gap between them is no darker than they are,
+  // only bluer.
+  Scene scene = render_scene("one box", {flat_box(1, 0.0, 0.0, 10.0, {0.250, 0.150, 0.100})});
+  Face face = merged_face(scene, 0.0);
+  face.length_m = 0.250;
+  face.width_m = 0.150;
+  paint_bars(scene, face, {{0.010, 0.0015}}, {-0.45, 0.45}, other_hue_as_bright(scene, face, 60.0));
+  EXPECT_EQ(SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 2U);
+  SeamSplitOptions grey_only;
+  grey_only.min_colour_valley = 255.0;
+  EXPECT_EQ(SeamSplitter(grey_only, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
+}
+
+/// Depth points on the face's plane every 6 mm (a ToF pixel's pitch) where x (face frame) lies in [from, to).
+std::vector<Eigen::Vector3f> support_between(const Face& face, double from, double to) {
+  std::vector<Eigen::Vector3f> points;
+  for (double x = -face.length_m / 2.0; x < face.length_m / 2.0; x += 0.006) {
+    if (x < from || x >= to) continue;
+    for (double y = -face.width_m / 2.0; y < face.width_m / 2.0; y += 0.006) {
+      points.push_back((face.T_base_face * Eigen::Vector3d(x, y, 0.0)).cast<float>());
+    }
+  }
+  return points;
+}
+
+TEST(SeamSplit, AColourLineWithTheFaceOnOneSideOnlyIsNoSeam) {
+  // The edge of a higher box lying over the face shows its side as a band of another colour; the
+  // face's depth points stop there.
+  Scene scene = render_scene("one box", {flat_box(1, 0.0, 0.0, 10.0, {0.250, 0.150, 0.100})});
+  Face face = merged_face(scene, 0.0);
+  face.length_m = 0.250;
+  face.width_m = 0.150;
+  paint_bars(scene, face, {{0.010, 0.0015}}, {-0.45, 0.45}, other_hue_as_bright(scene, face, 60.0));
+  face.support = support_between(face, -1.0, 0.008);
+  EXPECT_EQ(SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
+  SeamSplitOptions unchecked;
+  unchecked.support_offset_m = 0.0;
+  EXPECT_EQ(SeamSplitter(unchecked, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 2U);
+  face.support = support_between(face, -1.0, 1.0);
+  EXPECT_EQ(SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 2U);
+}
+
+TEST(SeamSplit, TheEdgesOfABandOfAnotherHueAreNoSeam) {
+  // A tape 40 mm wide across the box: each of its edges differs from one side only.
+  Scene scene = render_scene("one box", {flat_box(1, 0.0, 0.0, 10.0, {0.250, 0.150, 0.100})});
+  Face face = merged_face(scene, 0.0);
+  face.length_m = 0.250;
+  face.width_m = 0.150;
+  paint_bars(scene, face, {{-0.020, 0.040}}, {-0.5, 0.5}, other_hue_as_bright(scene, face, 60.0));
+  EXPECT_EQ(SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
 }
 
 }  // namespace

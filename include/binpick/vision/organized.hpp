@@ -288,6 +288,7 @@ struct SegmentMergeOptions {
 struct SeamSplitOptions {
   bool enabled = true;
   double min_valley = 18.0;         ///< grey levels the seam is darker than both sides
+  double min_colour_valley = 50.0;  ///< or levels of one of B, G, R it is darker or brighter than both sides
   double valley_offset_m = 0.003;   ///< the sides are sampled this far from the seam
   double min_span_share = 0.65;     ///< share of the lines across the face on which the valley is seen
   double min_part_m = 0.05;         ///< each part must be at least this long
@@ -295,11 +296,17 @@ struct SeamSplitOptions {
   double max_slope_deg = 3.0;       ///< the seam may cross the face's axes this obliquely
   double pattern_window_m = 0.015;  ///< strong grey changes this near a seam candidate are counted
   int max_pattern_changes = 8;      ///< more than this (median line): a barcode or print pattern, not a seam
+  double support_offset_m = 0.008;  ///< a colour line needs the face's depth points this far on both sides
 
   template <class Visitor>
   void describe(Visitor& v) {
     v.field("enabled", enabled, "Cut depth faces along RGB seams (boxes of equal height side by side).");
     v.field("min_valley", min_valley, "Grey levels a seam is darker than both its sides.", schema::range(1.0, 255.0));
+    v.field("min_colour_valley", min_colour_valley,
+            "Or levels of one colour channel (B, G or R) a seam is darker or brighter than both its sides: "
+            "between two boxes pressed together the gap can show the floor, as bright as the boxes but of "
+            "another hue. A tape's or a print's edge differs from one side only.",
+            schema::range(1.0, 255.0));
     v.field("valley_offset_m", valley_offset_m, "The seam's sides are sampled this far from it (m).",
             schema::range(0.0005, 0.05));
     v.field("min_span_share", min_span_share,
@@ -322,6 +329,11 @@ struct SeamSplitOptions {
             "or a print pattern, not in the gap between two boxes (which has a few: into the gap and out of "
             "it), and is not cut.",
             schema::range(0, 1000));
+    v.field("support_offset_m", support_offset_m,
+            "A colour line (min_colour_valley) is a seam on a sample line only where the face's depth points lie "
+            "this far on both sides of it (m, about a ToF pixel; 0 = not checked): the edge of a higher box lying "
+            "over the face, its side seen as a band, has the face on one side only.",
+            schema::range(0.0, 0.1));
   }
 };
 
