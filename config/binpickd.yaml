@@ -272,6 +272,18 @@ perception:
       # a small glossy face lying on a larger box the rim also sees the box below, and the median
       # lies between the two.
       nearest_level: true
+      # A nearest level held on fewer sides than min_sectors is still the face's when it is the
+      # face's own unsaturated margin: for min_margin_share of its rim pixels, the depth this many
+      # pixels further out from the patch lies beyond the level (or is missing). A thin glossy box
+      # lying on another, overhanging it, shows its margin where it overhangs and the box below
+      # elsewhere; a neighbour's edge goes on at its level. 0 = never. [0 to 20]
+      margin_probe_px: 3
+      # Share of the nearest level's rim pixels beyond which the depth must drop (margin_probe_px).
+      # [0 to 1]
+      min_margin_share: 0.8
+      # Of 8 directions around the patch, how many the face's margin must cover (margin_probe_px).
+      # [1 to 8]
+      min_margin_sectors: 2
     # Edge-preserving depth smoothing.
     smoothing:
       # Smooth the depth image before normals and planes.

@@ -118,6 +118,7 @@ struct RimPixel {
   Eigen::Vector3d ray;  ///< (x/z, y/z, 1) in the depth frame
   double z;             ///< depth along the optical axis (m)
   int sector;           ///< of 8 directions around the patch's centre
+  cv::Point pixel;      ///< where it is in the depth image
 };
 
 /// The plane n.X = distance of given normal through a patch's rim.
@@ -186,36 +187,61 @@ RimPlane fit_rim(const std::vector<RimPixel>& rim, const Eigen::Vector3d& normal
   return plane;
 }
 
-/// The nearest level the rim holds all round, along the normal of `plane` (fitted to `rim`): from
-/// the rim's nearest tenth, the median of what lies within `window_m` of the level, until it
-/// settles (a flat-kernel mode search). None when that level holds less than `min_share` of the
-/// rim or fewer than `min_sectors` of its 8 directions: the nearest surface is then a neighbour on
-/// one side.
-std::optional<double> nearest_rim_level(const std::vector<RimPixel>& rim, const RimPlane& plane, double window_m,
-                                        double min_share, int min_sectors) {
+/// The rim's nearest level along the normal of `plane` (fitted to `rim`): from the rim's nearest
+/// tenth, the median of what lies within `window_m` of the level, until it settles (a flat-kernel
+/// mode search), with the rim pixels on it. None when fewer than 4 pixels are that near.
+struct RimLevel {
+  double level = 0.0;
+  std::vector<bool> on_level;
+  std::ptrdiff_t members = 0;
+};
+
+std::optional<RimLevel> nearest_rim_level(const std::vector<RimPixel>& rim, const RimPlane& plane, double window_m) {
   const std::vector<double>& along = plane.along;
-  double level = nearest_tenth(along);
+  RimLevel found;
+  found.level = nearest_tenth(along);
   std::vector<double> near;
   for (int round = 0; round < 20; ++round) {
     near.clear();
     for (const double d : along) {
-      if (std::abs(d - level) <= window_m) near.push_back(d);
+      if (std::abs(d - found.level) <= window_m) near.push_back(d);
     }
     if (near.size() < 4) return std::nullopt;
     const auto middle = near.begin() + static_cast<long>(near.size() / 2);
     std::nth_element(near.begin(), middle, near.end());
-    const bool settled = std::abs(*middle - level) < 1e-4;
-    level = *middle;
+    const bool settled = std::abs(*middle - found.level) < 1e-4;
+    found.level = *middle;
     if (settled) break;
   }
-  std::vector<bool> on_level(rim.size());
-  for (std::size_t k = 0; k < rim.size(); ++k) on_level[k] = std::abs(along[k] - level) <= window_m;
-  const auto members = std::count(on_level.begin(), on_level.end(), true);
-  if (static_cast<double>(members) < min_share * static_cast<double>(rim.size()) ||
-      sectors_covered(rim, on_level) < min_sectors) {
-    return std::nullopt;
+  found.on_level.resize(rim.size());
+  for (std::size_t k = 0; k < rim.size(); ++k) found.on_level[k] = std::abs(along[k] - found.level) <= window_m;
+  found.members = std::count(found.on_level.begin(), found.on_level.end(), true);
+  return found;
+}
+
+/// Whether the rim pixels on `level` are the patch's own unsaturated margin: they cover at least
+/// `min_sectors` of the 8 directions, and for at least `min_share` of them the depth `probe_px`
+/// further out from the patch's centre lies more than `window_m` beyond the level along `normal`,
+/// or is missing. A neighbour's edge goes on at its level away from the patch.
+bool own_margin(const cv::Mat& depth_m, const CameraIntrinsics& intrinsics, const std::vector<RimPixel>& rim,
+                const Eigen::Vector3d& normal, const RimLevel& level, const cv::Point2d& centre, double window_m,
+                int probe_px, double min_share, int min_sectors) {
+  if (probe_px <= 0 || level.members == 0 || sectors_covered(rim, level.on_level) < min_sectors) return false;
+  int dropping = 0;
+  for (std::size_t k = 0; k < rim.size(); ++k) {
+    if (!level.on_level[k]) continue;
+    const cv::Point2d out = cv::Point2d(rim[k].pixel) - centre;
+    const double length = std::hypot(out.x, out.y);
+    if (length <= 0.0) continue;
+    const cv::Point probe(static_cast<int>(std::lround(rim[k].pixel.x + probe_px * out.x / length)),
+                          static_cast<int>(std::lround(rim[k].pixel.y + probe_px * out.y / length)));
+    if (probe.x < 0 || probe.y < 0 || probe.x >= depth_m.cols || probe.y >= depth_m.rows) continue;
+    const float z = depth_m.at<float>(probe);
+    if (!(z > 0.0f) ||
+        normal.dot(intrinsics.unproject({probe.x, probe.y})) * static_cast<double>(z) > level.level + window_m)
+      ++dropping;
   }
-  return level;
+  return static_cast<double>(dropping) >= min_share * static_cast<double>(level.members);
 }
 
 }  // namespace
@@ -258,7 +284,8 @@ int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
         if (!grown.at<std::uint8_t>(v, u) || inside.at<std::uint8_t>(v, u) || !(z > 0.0f)) continue;
         const double angle = std::atan2(box.y + v - centre.y, box.x + u - centre.x);
         const int sector = static_cast<int>(std::floor((angle + kPi) / (kPi / 4.0))) % 8;
-        rim.push_back({intrinsics_.unproject({box.x + u, box.y + v}), static_cast<double>(z), sector});
+        rim.push_back({intrinsics_.unproject({box.x + u, box.y + v}), static_cast<double>(z), sector,
+                       cv::Point(box.x + u, box.y + v)});
       }
     }
     if (rim.size() < 4) continue;
@@ -276,10 +303,20 @@ int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
         face.distance <= 0.0) {
       continue;
     }
+    // The nearest level the rim holds all round is the face's (a small face on a larger box). Held on
+    // fewer sides, it is the face's own unsaturated margin where just beyond it the depth drops away
+    // (a glossy box on another, overhanging it on those sides), and otherwise a neighbour's edge.
     if (options_.nearest_level) {
-      const std::optional<double> nearest =
-          nearest_rim_level(rim, face, level_window_m, options_.min_rim_share, options_.min_sectors);
-      if (nearest) face.distance = *nearest;
+      const std::optional<RimLevel> nearest = nearest_rim_level(rim, face, level_window_m);
+      if (nearest) {
+        const bool all_round =
+            static_cast<double>(nearest->members) >= options_.min_rim_share * static_cast<double>(rim.size()) &&
+            sectors_covered(rim, nearest->on_level) >= options_.min_sectors;
+        if (all_round || own_margin(depth_m, intrinsics_, rim, face.normal, *nearest, centre, level_window_m,
+                                    options_.margin_probe_px, options_.min_margin_share, options_.min_margin_sectors)) {
+          face.distance = nearest->level;
+        }
+      }
     }
     for (int v = 0; v < box.height; ++v) {
       for (int u = 0; u < box.width; ++u) {

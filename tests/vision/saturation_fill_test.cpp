@@ -78,6 +78,41 @@ TEST(SaturationFiller, ASmallGlossyTopOnABoxIsFilledAtItsOwnLevelNotTheBoxBelow)
   EXPECT_GT(by_median.at<float>(19, 29), 1.015f);  // what the option is for
 }
 
+TEST(SaturationFiller, AThinGlossyTopOverhangingTheBoxBelowIsFilledAtItsMargin) {
+  // A thin top 1.0 m away lies on a box 25 mm lower and overhangs it on the left. It saturates but
+  // for a two-pixel margin there, with the floor beyond; on its other sides the rim sees the box
+  // below (and the floor where the top overhangs it).
+  Frame frame(cv::Rect(18, 13, 22, 14), cv::Rect(20, 13, 20, 14));
+  cv::Mat below = frame.depth(cv::Rect(25, 5, 30, 30));
+  below.setTo(1.025f, below > 1.1f);
+  cv::Mat noise(frame.depth.size(), CV_32FC1);
+  cv::RNG(11).fill(noise, cv::RNG::NORMAL, 0.0, 0.003);
+  frame.depth += noise;
+  frame.depth(cv::Rect(20, 13, 20, 14)).setTo(0.0f);
+  cv::Mat without = frame.depth.clone();
+  EXPECT_EQ(filler().fill(frame.depth, frame.amplitude), 20 * 14);
+  EXPECT_NEAR(frame.depth.at<float>(20, 30), 1.0f, 0.003f);
+  // Without the margin probe the margin holds too few sides: the box below's level is filled in.
+  SaturationFillOptions no_probe;
+  no_probe.margin_probe_px = 0;
+  EXPECT_EQ(filler(no_probe).fill(without, frame.amplitude), 20 * 14);
+  EXPECT_GT(without.at<float>(20, 30), 1.015f);
+}
+
+TEST(SaturationFiller, AHigherNeighbourBesideAGlossyTopIsNotItsMargin) {
+  // A glossy top 1.02 m away, its patch's rim on the right the edge of a box 20 mm higher that goes
+  // on beyond it: the nearest level, on one side, but not where the depth drops away.
+  Frame frame(cv::Rect(12, 10, 22, 20), cv::Rect(14, 12, 19, 16));
+  frame.depth(cv::Rect(12, 10, 22, 20)).setTo(1.02f);
+  frame.depth(cv::Rect(33, 14, 20, 12)).setTo(1.0f);
+  cv::Mat noise(frame.depth.size(), CV_32FC1);
+  cv::RNG(5).fill(noise, cv::RNG::NORMAL, 0.0, 0.004);
+  frame.depth += noise;
+  frame.depth(cv::Rect(14, 12, 19, 16)).setTo(0.0f);
+  EXPECT_EQ(filler().fill(frame.depth, frame.amplitude), 19 * 16);
+  EXPECT_NEAR(frame.depth.at<float>(20, 22), 1.02f, 0.006f);
+}
+
 TEST(SaturationFiller, APatchBesideAHigherFaceOnOneSideIsLeftAlone) {
   // A patch on the floor beside a box: the nearest rim pixels are the box's edge, on one side only.
   // Filling from them would raise a phantom face over the floor; the patch is left to the hole filler.

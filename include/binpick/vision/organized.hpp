@@ -115,6 +115,9 @@ struct SaturationFillOptions {
   int min_sectors = 5;                  ///< of 8 directions around the patch, how many the face's rim must cover
   double max_rms_m = 0.015;   ///< the face's rim must lie this near its plane (a single frame's noise is ~1 cm)
   bool nearest_level = true;  ///< fill at the rim's nearest level, not its median (a small face on a box)
+  int margin_probe_px = 3;    ///< a nearest level on fewer sides is the face's margin if the depth drops this far out
+  double min_margin_share = 0.8;  ///< share of that level's rim pixels beyond which the depth must drop
+  int min_margin_sectors = 2;     ///< of 8 directions, how many the margin must cover
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -143,6 +146,19 @@ struct SaturationFillOptions {
             "Fill at the nearest level the rim holds in min_sectors directions and min_rim_share of its pixels "
             "(within rim_tolerance_m, or twice the frame's noise), not at the rim's median: around a small glossy "
             "face lying on a larger box the rim also sees the box below, and the median lies between the two.");
+    v.field("margin_probe_px", margin_probe_px,
+            "A nearest level held on fewer sides than min_sectors is still the face's when it is the face's own "
+            "unsaturated margin: for min_margin_share of its rim pixels, the depth this many pixels further out "
+            "from the patch lies beyond the level (or is missing). A thin glossy box lying on another, "
+            "overhanging it, shows its margin where it overhangs and the box below elsewhere; a neighbour's "
+            "edge goes on at its level. 0 = never.",
+            schema::range(0, 20));
+    v.field("min_margin_share", min_margin_share,
+            "Share of the nearest level's rim pixels beyond which the depth must drop (margin_probe_px).",
+            schema::range(0.0, 1.0));
+    v.field("min_margin_sectors", min_margin_sectors,
+            "Of 8 directions around the patch, how many the face's margin must cover (margin_probe_px).",
+            schema::range(1, 8));
   }
 };
 
