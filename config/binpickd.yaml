@@ -510,6 +510,10 @@ perception:
       # outline of a small, nearly square face (13 x 9 ToF pixels) can lie 20-30 deg off the box,
       # beyond the sides' own turn (max_slope_deg) (deg; 0 = never). [0 to 45]
       reorient_min_deg: 6
+      # When 1 or 2 sides snap, search all four again from the rectangle they moved, and keep that
+      # fit when 3 or more snap: a depth outline a centimetre or two too large (a low box in a noisy
+      # frame) runs the other sides' sample lines partly off the box.
+      refit_partial: true
       # Only faces up to this long are turned: a longer face's depth outline spans enough pixels to
       # set its axis, and reading the image around a large face (the bin floor) costs milliseconds
       # (m). [0 to 2]

@@ -368,6 +368,16 @@ EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv:
                               const cv::Mat& bgr) const {
   const Face unfitted = face;
   const EdgeFitReport first = fit_once(face, cloud, amplitude, bgr);
+  if (first.sides_snapped >= 1 && first.sides_snapped < 3 && options_.refit_partial) {
+    // The snapped sides moved the rectangle: searched again from there, the other sides' sample
+    // lines run where the box is.
+    Face again = face;
+    EdgeFitReport second = fit_once(again, cloud, amplitude, bgr);
+    if (second.sides_snapped >= 3) {
+      face = std::move(again);
+      return second;
+    }
+  }
   if (first.sides_snapped >= 3 || options_.reorient_min_deg <= 0.0 || !options_.enabled || bgr.empty() ||
       unfitted.length_m > options_.reorient_max_length_m) {
     return first;

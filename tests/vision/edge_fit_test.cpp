@@ -332,3 +332,32 @@ TEST(EdgeFit, OptionsAreChecked) {
 
 }  // namespace
 }  // namespace binpick::vision
+
+namespace binpick::vision {
+namespace {
+
+// A low box's depth outline 2 cm off along its length and 8 deg turned: the first pass snaps two
+// sides, and from the rectangle they moved a second pass finds all four.
+TEST(EdgeFit, ARectangleThatSnapsTwoSidesIsSearchedAgainFromThere) {
+  testing::SceneOptions options;
+  options.depth_noise_m = 0.004;
+  const Scene scene = render_scene("low box", {testing::flat_box(1, 0.02, 0.01, 22.0, {0.076, 0.062, 0.026})}, options);
+  const SceneBox& box = scene.boxes.front();
+  const OrganizedCloud cloud = cloud_of(scene);
+  const Face rough = rough_face(box, {0.020, 0.0}, 0.0, 8.0);
+  EdgeFitOptions once;
+  once.refit_partial = false;
+  Face single_pass = rough;
+  EXPECT_LT(EdgeFitter(once, scene.calibration).fit(single_pass, cloud, cv::Mat(), scene.frames.rgb.bgr).sides_snapped,
+            3);
+  EXPECT_FALSE(single_pass.rgb_outline);
+  Face face = rough;
+  EXPECT_EQ(EdgeFitter({}, scene.calibration).fit(face, cloud, cv::Mat(), scene.frames.rgb.bgr).sides_snapped, 4);
+  EXPECT_TRUE(face.rgb_outline);
+  EXPECT_LT((face.T_base_face.translation() - true_centre(box)).head<2>().norm(), 0.003);
+  EXPECT_LT(axis_error_deg(face, box), 1.0);
+  EXPECT_NEAR(face.length_m, box.size.x(), 0.003);
+}
+
+}  // namespace
+}  // namespace binpick::vision

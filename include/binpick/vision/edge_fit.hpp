@@ -44,6 +44,7 @@ struct EdgeFitOptions {
   double raised_height_m = 0.030;     ///< depth this far above / below the face inside it is not the face
   double reorient_min_deg = 6.0;      ///< with < 3 sides snapped, image edges this far off turn the rectangle
   double reorient_max_length_m = 0.2;  ///< longer faces are not turned: their depth outline sets the axis well
+  bool refit_partial = true;           ///< with 1-2 sides snapped, search again from the rectangle they moved
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -119,6 +120,10 @@ struct EdgeFitOptions {
             "square face (13 x 9 ToF pixels) can lie 20-30 deg off the box, beyond the sides' own turn "
             "(max_slope_deg) (deg; 0 = never).",
             schema::range(0.0, 45.0));
+    v.field("refit_partial", refit_partial,
+            "When 1 or 2 sides snap, search all four again from the rectangle they moved, and keep that fit when "
+            "3 or more snap: a depth outline a centimetre or two too large (a low box in a noisy frame) runs the "
+            "other sides' sample lines partly off the box.");
     v.field("reorient_max_length_m", reorient_max_length_m,
             "Only faces up to this long are turned: a longer face's depth outline spans enough pixels to set its "
             "axis, and reading the image around a large face (the bin floor) costs milliseconds (m).",
