@@ -41,6 +41,16 @@ Face merged_face(const Scene& scene, double turn_deg) {
   return face;
 }
 
+/// One 250 x 150 x 100 mm box turned 10 deg, and its top face as a depth outline gives it, turned `turn_deg`.
+Scene one_box() { return render_scene("one box", {flat_box(1, 0.0, 0.0, 10.0, {0.250, 0.150, 0.100})}); }
+
+Face whole_top(const Scene& scene, double turn_deg) {
+  Face face = merged_face(scene, turn_deg);
+  face.length_m = 0.250;
+  face.width_m = 0.150;
+  return face;
+}
+
 double distance_to_nearest_box_centre(const Face& part, const Scene& scene) {
   double best = 1e9;
   for (const auto& box : scene.boxes) {
@@ -78,10 +88,8 @@ TEST(SeamSplit, FindsASeamThatCrossesTheFaceAxesObliquely) {
 }
 
 TEST(SeamSplit, LeavesASingleBoxWhole) {
-  const Scene scene = render_scene("one box", {flat_box(1, 0.0, 0.0, 10.0, {0.250, 0.150, 0.100})});
-  Face face = merged_face(scene, 1.0);
-  face.length_m = 0.250;
-  face.width_m = 0.150;
+  const Scene scene = one_box();
+  const Face face = whole_top(scene, 1.0);
   EXPECT_EQ(SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
 }
 
@@ -128,10 +136,8 @@ TEST(SeamSplit, ASeamUnderDarkPrintOverAThirdOfItsLengthIsStillCut) {
 }
 
 TEST(SeamSplit, ADarkBarAmongTheBarsOfABarcodeIsNoSeam) {
-  Scene scene = render_scene("one box", {flat_box(1, 0.0, 0.0, 10.0, {0.250, 0.150, 0.100})});
-  Face face = merged_face(scene, 0.0);
-  face.length_m = 0.250;
-  face.width_m = 0.150;
+  Scene scene = one_box();
+  Face face = whole_top(scene, 0.0);
   // One dark line of 1.5 mm across the box is cut as a seam would be ...
   Scene one_line = scene;
   one_line.frames.rgb.bgr = scene.frames.rgb.bgr.clone();
@@ -161,10 +167,8 @@ cv::Scalar other_hue_as_bright(const Scene& scene, const Face& face, double shif
 TEST(SeamSplit, AGapShowingAnotherHueAsBrightAsTheBoxesIsASeam) {
   // Boxes pressed together: the floor seen through the gap between them is no darker than they are,
   // only bluer.
-  Scene scene = render_scene("one box", {flat_box(1, 0.0, 0.0, 10.0, {0.250, 0.150, 0.100})});
-  Face face = merged_face(scene, 0.0);
-  face.length_m = 0.250;
-  face.width_m = 0.150;
+  Scene scene = one_box();
+  Face face = whole_top(scene, 0.0);
   paint_bars(scene, face, {{0.010, 0.0015}}, {-0.45, 0.45}, other_hue_as_bright(scene, face, 60.0));
   EXPECT_EQ(SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 2U);
   SeamSplitOptions grey_only;
@@ -187,10 +191,8 @@ std::vector<Eigen::Vector3f> support_between(const Face& face, double from, doub
 TEST(SeamSplit, AColourLineWithTheFaceOnOneSideOnlyIsNoSeam) {
   // The edge of a higher box lying over the face shows its side as a band of another colour; the
   // face's depth points stop there.
-  Scene scene = render_scene("one box", {flat_box(1, 0.0, 0.0, 10.0, {0.250, 0.150, 0.100})});
-  Face face = merged_face(scene, 0.0);
-  face.length_m = 0.250;
-  face.width_m = 0.150;
+  Scene scene = one_box();
+  Face face = whole_top(scene, 0.0);
   paint_bars(scene, face, {{0.010, 0.0015}}, {-0.45, 0.45}, other_hue_as_bright(scene, face, 60.0));
   face.support = support_between(face, -1.0, 0.008);
   EXPECT_EQ(SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
@@ -203,10 +205,8 @@ TEST(SeamSplit, AColourLineWithTheFaceOnOneSideOnlyIsNoSeam) {
 
 TEST(SeamSplit, TheEdgesOfABandOfAnotherHueAreNoSeam) {
   // A tape 40 mm wide across the box: each of its edges differs from one side only.
-  Scene scene = render_scene("one box", {flat_box(1, 0.0, 0.0, 10.0, {0.250, 0.150, 0.100})});
-  Face face = merged_face(scene, 0.0);
-  face.length_m = 0.250;
-  face.width_m = 0.150;
+  Scene scene = one_box();
+  Face face = whole_top(scene, 0.0);
   paint_bars(scene, face, {{-0.020, 0.040}}, {-0.5, 0.5}, other_hue_as_bright(scene, face, 60.0));
   EXPECT_EQ(SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
 }
