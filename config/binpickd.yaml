@@ -514,6 +514,10 @@ perception:
       # fit when 3 or more snap: a depth outline a centimetre or two too large (a low box in a noisy
       # frame) runs the other sides' sample lines partly off the box.
       refit_partial: true
+      # The partial refit is tried only when the snapped sides moved the rectangle this much: its
+      # centre's shift plus the changes of its length and width (m). A rectangle that hardly moved
+      # is searched as before, at the cost of a second fit. [0 to 0.1]
+      refit_min_move_m: 0.004
       # Only faces up to this long are turned: a longer face's depth outline spans enough pixels to
       # set its axis, and reading the image around a large face (the bin floor) costs milliseconds
       # (m). [0 to 2]

@@ -368,9 +368,12 @@ EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv:
                               const cv::Mat& bgr) const {
   const Face unfitted = face;
   const EdgeFitReport first = fit_once(face, cloud, amplitude, bgr);
-  if (first.sides_snapped >= 1 && first.sides_snapped < 3 && options_.refit_partial) {
-    // The snapped sides moved the rectangle: searched again from there, the other sides' sample
-    // lines run where the box is.
+  // When the snapped sides moved the rectangle, searched again from there the other sides' sample
+  // lines run where the box is. A rectangle that hardly moved would be searched as before.
+  const double moved_m = (face.T_base_face.translation() - unfitted.T_base_face.translation()).norm() +
+                         std::abs(face.length_m - unfitted.length_m) + std::abs(face.width_m - unfitted.width_m);
+  if (first.sides_snapped >= 1 && first.sides_snapped < 3 && options_.refit_partial &&
+      moved_m >= options_.refit_min_move_m) {
     Face again = face;
     EdgeFitReport second = fit_once(again, cloud, amplitude, bgr);
     if (second.sides_snapped >= 3) {

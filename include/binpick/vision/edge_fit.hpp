@@ -45,6 +45,7 @@ struct EdgeFitOptions {
   double reorient_min_deg = 6.0;      ///< with < 3 sides snapped, image edges this far off turn the rectangle
   double reorient_max_length_m = 0.2;  ///< longer faces are not turned: their depth outline sets the axis well
   bool refit_partial = true;           ///< with 1-2 sides snapped, search again from the rectangle they moved
+  double refit_min_move_m = 0.004;     ///< ... when they moved it this much (centre + length + width change)
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -124,6 +125,11 @@ struct EdgeFitOptions {
             "When 1 or 2 sides snap, search all four again from the rectangle they moved, and keep that fit when "
             "3 or more snap: a depth outline a centimetre or two too large (a low box in a noisy frame) runs the "
             "other sides' sample lines partly off the box.");
+    v.field("refit_min_move_m", refit_min_move_m,
+            "The partial refit is tried only when the snapped sides moved the rectangle this much: its centre's "
+            "shift plus the changes of its length and width (m). A rectangle that hardly moved is searched as "
+            "before, at the cost of a second fit.",
+            schema::range(0.0, 0.1));
     v.field("reorient_max_length_m", reorient_max_length_m,
             "Only faces up to this long are turned: a longer face's depth outline spans enough pixels to set its "
             "axis, and reading the image around a large face (the bin floor) costs milliseconds (m).",
