@@ -219,14 +219,14 @@ std::optional<RimLevel> nearest_rim_level(const std::vector<RimPixel>& rim, cons
   return found;
 }
 
-/// Whether the rim pixels on `level` are the patch's own unsaturated margin: they cover at least
-/// `min_sectors` of the 8 directions, and for at least `min_share` of them the depth `probe_px`
-/// further out from the patch's centre lies more than `window_m` beyond the level along `normal`,
-/// or is missing. A neighbour's edge goes on at its level away from the patch.
+/// Whether the rim pixels on `level` are the patch's own unsaturated margin: for at least
+/// `min_share` of them the depth `probe_px` further out from the patch's centre lies more than
+/// `window_m` beyond the level along `normal`, or is missing. A neighbour's edge goes on at its
+/// level away from the patch.
 bool own_margin(const cv::Mat& depth_m, const CameraIntrinsics& intrinsics, const std::vector<RimPixel>& rim,
                 const Eigen::Vector3d& normal, const RimLevel& level, const cv::Point2d& centre, double window_m,
-                int probe_px, double min_share, int min_sectors) {
-  if (probe_px <= 0 || level.members == 0 || sectors_covered(rim, level.on_level) < min_sectors) return false;
+                int probe_px, double min_share) {
+  if (probe_px <= 0 || level.members == 0) return false;
   int dropping = 0;
   for (std::size_t k = 0; k < rim.size(); ++k) {
     if (!level.on_level[k]) continue;
@@ -309,11 +309,13 @@ int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
     if (options_.nearest_level) {
       const std::optional<RimLevel> nearest = nearest_rim_level(rim, face, level_window_m);
       if (nearest) {
+        const int sectors = sectors_covered(rim, nearest->on_level);
         const bool all_round =
             static_cast<double>(nearest->members) >= options_.min_rim_share * static_cast<double>(rim.size()) &&
-            sectors_covered(rim, nearest->on_level) >= options_.min_sectors;
-        if (all_round || own_margin(depth_m, intrinsics_, rim, face.normal, *nearest, centre, level_window_m,
-                                    options_.margin_probe_px, options_.min_margin_share, options_.min_margin_sectors)) {
+            sectors >= options_.min_sectors;
+        if (all_round || (sectors >= options_.min_margin_sectors &&
+                          own_margin(depth_m, intrinsics_, rim, face.normal, *nearest, centre, level_window_m,
+                                     options_.margin_probe_px, options_.min_margin_share))) {
           face.distance = nearest->level;
         }
       }
