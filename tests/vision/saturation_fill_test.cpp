@@ -1,6 +1,8 @@
 // Saturated patches of glossy faces rebuilt from the face's rim, and left
 // alone where the rim does not show one face turned to the sensor.
 
+#include <cstdint>
+
 #include <gtest/gtest.h>
 
 #include "binpick/vision/organized.hpp"
@@ -23,10 +25,26 @@ struct Frame {
   cv::Mat depth = cv::Mat(kHeight, kWidth, CV_32FC1, cv::Scalar(1.2f));
   cv::Mat amplitude = cv::Mat(kHeight, kWidth, CV_16UC1, cv::Scalar(400));
 
-  Frame(cv::Rect top, cv::Rect saturated) {
+  cv::Rect saturated;
+
+  Frame(cv::Rect top, cv::Rect saturated_px) : saturated(saturated_px) {
     depth(top).setTo(1.0f);
     depth(saturated).setTo(0.0f);
     amplitude(saturated).setTo(3000);
+  }
+
+  /// A box top `z` metres away under everything else in `area`: the floor there is raised to it.
+  void box_below(cv::Rect area, float z) {
+    cv::Mat below = depth(area);
+    below.setTo(z, below > 1.1f);
+  }
+
+  /// Gaussian range noise on every reading; the saturated pixels still read none.
+  void add_noise(std::uint64_t seed, double sigma_m) {
+    cv::Mat noise(depth.size(), CV_32FC1);
+    cv::RNG(seed).fill(noise, cv::RNG::NORMAL, 0.0, sigma_m);
+    depth += noise;
+    depth(saturated).setTo(0.0f);
   }
 };
 
@@ -63,12 +81,8 @@ TEST(SaturationFiller, ASmallGlossyTopOnABoxIsFilledAtItsOwnLevelNotTheBoxBelow)
   // A small top 1.0 m away, saturated but for a one-pixel ring, lies on a larger box 25 mm lower:
   // half the two-pixel rim sees the box below, so the rim's median is that box's level.
   Frame frame(cv::Rect(22, 14, 14, 10), cv::Rect(23, 15, 12, 8));
-  cv::Mat lower = frame.depth(cv::Rect(10, 5, 40, 30));
-  lower.setTo(1.025f, lower > 1.1f);
-  cv::Mat noise(frame.depth.size(), CV_32FC1);
-  cv::RNG(7).fill(noise, cv::RNG::NORMAL, 0.0, 0.003);
-  frame.depth += noise;
-  frame.depth(cv::Rect(23, 15, 12, 8)).setTo(0.0f);
+  frame.box_below(cv::Rect(10, 5, 40, 30), 1.025f);
+  frame.add_noise(7, 0.003);
   cv::Mat by_median = frame.depth.clone();
   EXPECT_EQ(filler().fill(frame.depth, frame.amplitude), 12 * 8);
   EXPECT_NEAR(frame.depth.at<float>(19, 29), 1.0f, 0.002f);
@@ -83,12 +97,8 @@ TEST(SaturationFiller, AThinGlossyTopOverhangingTheBoxBelowIsFilledAtItsMargin) 
   // for a two-pixel margin there, with the floor beyond; on its other sides the rim sees the box
   // below (and the floor where the top overhangs it).
   Frame frame(cv::Rect(18, 13, 22, 14), cv::Rect(20, 13, 20, 14));
-  cv::Mat below = frame.depth(cv::Rect(25, 5, 30, 30));
-  below.setTo(1.025f, below > 1.1f);
-  cv::Mat noise(frame.depth.size(), CV_32FC1);
-  cv::RNG(11).fill(noise, cv::RNG::NORMAL, 0.0, 0.003);
-  frame.depth += noise;
-  frame.depth(cv::Rect(20, 13, 20, 14)).setTo(0.0f);
+  frame.box_below(cv::Rect(25, 5, 30, 30), 1.025f);
+  frame.add_noise(11, 0.003);
   cv::Mat without = frame.depth.clone();
   EXPECT_EQ(filler().fill(frame.depth, frame.amplitude), 20 * 14);
   EXPECT_NEAR(frame.depth.at<float>(20, 30), 1.0f, 0.003f);
@@ -105,10 +115,7 @@ TEST(SaturationFiller, AHigherNeighbourBesideAGlossyTopIsNotItsMargin) {
   Frame frame(cv::Rect(12, 10, 22, 20), cv::Rect(14, 12, 19, 16));
   frame.depth(cv::Rect(12, 10, 22, 20)).setTo(1.02f);
   frame.depth(cv::Rect(33, 14, 20, 12)).setTo(1.0f);
-  cv::Mat noise(frame.depth.size(), CV_32FC1);
-  cv::RNG(5).fill(noise, cv::RNG::NORMAL, 0.0, 0.004);
-  frame.depth += noise;
-  frame.depth(cv::Rect(14, 12, 19, 16)).setTo(0.0f);
+  frame.add_noise(5, 0.004);
   EXPECT_EQ(filler().fill(frame.depth, frame.amplitude), 19 * 16);
   EXPECT_NEAR(frame.depth.at<float>(20, 22), 1.02f, 0.006f);
 }
