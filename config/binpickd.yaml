@@ -230,6 +230,15 @@ perception:
     min_m: 0.2
     # Depth readings farther than this are ignored (m). [0.01 to 20]
     max_m: 3
+  # The bin walls' multipath bias, removed from the depth before both profiles' stages.
+  multipath:
+    # Range bias of the bin walls' multipath at a wall (mm), removed from every reading inside the
+    # bin below its rim before any stage sees the depth; it falls off as exp(-d / decay_m) with the
+    # distance d to the nearest wall. Measure it on an empty bin with binpick-multipath; the default
+    # is the simulated sensor's. 0 = no correction (also when the calibration has no bin). [0 to 50]
+    wall_bias_mm: 4
+    # Distance from the wall over which the multipath bias falls to 1/e (m). [0.001 to 0.5]
+    decay_m: 0.05
   # 3D localization of the fast profile (organized grid, RGB outline).
   fast:
     # Run the fast RGB segmenter and keep faces within its segments. Off: faces come from depth, are
@@ -244,6 +253,11 @@ perception:
       # Kept beyond the bin's inner walls, at floor and at rim height (m): the wall tops and a
       # little of what lies around them. [0 to 0.5]
       margin_m: 0.04
+      # Points measured beyond the bin's inner walls and more than 10 mm below its rim (the walls'
+      # inner faces, the floor around the bin) join no region: a box pressed against a wall meets
+      # the wall's face at its own height, and its region grew over that strip and out of the bin.
+      # Needs the bin in the calibration.
+      no_growth_on_walls: true
     # Saturated patches of glossy faces rebuilt from their rim.
     saturation_fill:
       # Fill saturated patches (no depth, saturated amplitude: glossy faces facing the sensor) from

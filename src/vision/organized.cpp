@@ -70,7 +70,13 @@ BinCrop::BinCrop(const BinCropOptions& options, const CellCalibration& calibrati
     : roi_(0, 0, calibration.depth.width, calibration.depth.height) {
   BinCropOptions checked = options;
   schema::validate(checked, "perception.fast.bin_crop");
-  if (!options.enabled || !calibration.bin || calibration.depth.fx <= 0.0) return;
+  if (!calibration.bin) return;
+  const Transform T_bin_base = calibration.bin->T_base_bin.inverse();
+  bin_rotation_ = T_bin_base.linear().cast<float>();
+  bin_translation_ = T_bin_base.translation().cast<float>();
+  bin_size_ = calibration.bin->size.cast<float>();
+  exclude_walls_ = options.no_growth_on_walls;
+  if (!options.enabled || calibration.depth.fx <= 0.0) return;
   const std::optional<cv::Rect> bin =
       bin_rect_in_image(calibration.depth, calibration.T_base_depth.inverse() * calibration.bin->T_base_bin,
                         *calibration.bin, options.margin_m);
@@ -94,6 +100,24 @@ int BinCrop::apply(cv::Mat& depth_m) const {
     }
   }
   return dropped;
+}
+
+int BinCrop::exclude_walls(const OrganizedCloud& cloud, std::vector<Eigen::Vector3f>& normals) const {
+  if (!exclude_walls_ || normals.size() != cloud.size()) return 0;
+  constexpr float kBelowRimM = 0.01f;  // the rim's own top stays a region, whatever its noise
+  const float half_length = bin_size_.x() / 2.0f;
+  const float half_width = bin_size_.y() / 2.0f;
+  const float below_rim = bin_size_.z() - kBelowRimM;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  int excluded = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (!cloud.valid(i)) continue;
+    const Eigen::Vector3f p = bin_rotation_ * cloud.points[i] + bin_translation_;
+    if ((std::abs(p.x()) <= half_length && std::abs(p.y()) <= half_width) || p.z() >= below_rim) continue;
+    normals[i] = Eigen::Vector3f(nan, nan, nan);
+    ++excluded;
+  }
+  return excluded;
 }
 
 double DepthSmoother::sigma_depth_for(const cv::Mat& depth_m) const {

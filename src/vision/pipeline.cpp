@@ -6,6 +6,7 @@
 #include "parallel.hpp"
 
 #include "binpick/vision/edge_fit.hpp"
+#include "binpick/vision/multipath.hpp"
 #include "binpick/vision/organized.hpp"
 #include "binpick/vision/paper_localizer.hpp"
 #include "binpick/vision/ranking.hpp"
@@ -40,6 +41,7 @@ class Pipeline::Impl {
         calibration(calib),
         segmenter(std::move(rgb_segmenter)),
         fusion(calib),
+        multipath(calib, opts.multipath),
         crop(opts.fast.bin_crop, calib),
         viewpoint(calib.T_base_depth.translation()),
         saturation_filler(opts.fast.saturation_fill, calib.depth, level_in_depth(calib)),
@@ -81,7 +83,8 @@ class Pipeline::Impl {
     // what lies beyond it.
     const OrganizedCloud raw = fusion.fuse(measured, cv::Mat(), cv::Mat());
     clock.lap("fusion");
-    const std::vector<Eigen::Vector3f> normal_grid = normals.compute(trace.cloud, viewpoint);
+    std::vector<Eigen::Vector3f> normal_grid = normals.compute(trace.cloud, viewpoint);
+    result.counts["wall_points"] = crop.exclude_walls(trace.cloud, normal_grid);
     clock.lap("normals");
     Regions regions = grower.grow(trace.cloud, normal_grid);
     result.counts["regions"] = static_cast<int>(regions.pixels.size());
@@ -187,6 +190,7 @@ class Pipeline::Impl {
   CellCalibration calibration;
   std::unique_ptr<Segmenter> segmenter;
   Fusion fusion;
+  WallMultipathCorrector multipath;
   BinCrop crop;
   Eigen::Vector3d viewpoint;
   SaturationFiller saturation_filler;
@@ -239,11 +243,15 @@ DetectionResult Pipeline::detect(const FrameSet& frames, PipelineTrace* trace_ou
   result.counts["segments"] = static_cast<int>(trace.segmentation.segments.size());
   clock.lap("segmentation");
   const double unit = frames.depth.depth_unit_m > 0.0 ? frames.depth.depth_unit_m : calibration.depth_unit_m;
-  const cv::Mat depth_m = depth_to_metres(depth, unit, options_.depth_range);
+  cv::Mat depth_m = depth_to_metres(depth, unit, options_.depth_range);
   if (cv::countNonZero(depth_m) == 0) {
     result.termination = "empty depth frame";
     clock.total("total");
     return result;
+  }
+  if (impl_->multipath.enabled()) {
+    result.counts["multipath_corrected"] = impl_->multipath.correct(depth_m);
+    clock.lap("multipath");
   }
   const cv::Mat no_rgb;
   if (options_.profile == "paper") {

@@ -12,6 +12,7 @@ binpick_add_gtest(pipeline_test SOURCES pipeline_test.cpp DEPS binpick_vision_te
 binpick_add_gtest(edge_fit_test SOURCES edge_fit_test.cpp DEPS binpick_vision_testing LABELS unit)
 binpick_add_gtest(seam_split_test SOURCES seam_split_test.cpp DEPS binpick_vision_testing LABELS unit)
 binpick_add_gtest(fusion_test SOURCES fusion_test.cpp DEPS binpick_vision LABELS unit)
+binpick_add_gtest(multipath_test SOURCES multipath_test.cpp DEPS binpick_vision binpick_sim LABELS unit)
 binpick_add_gtest(plane_outline_test SOURCES plane_outline_test.cpp DEPS binpick_vision opencv_imgproc LABELS unit)
 binpick_add_gtest(depth_smoothing_test SOURCES depth_smoothing_test.cpp DEPS binpick_vision LABELS unit)
 binpick_add_gtest(bin_crop_test SOURCES bin_crop_test.cpp DEPS binpick_vision_testing LABELS unit)

@@ -12,6 +12,8 @@
 namespace binpick::vision {
 namespace {
 
+constexpr double kNanZ = -99.0;  // marks the point without a reading below
+
 /// Where a point of the bin frame lands in the depth image.
 cv::Point2d depth_pixel(const CellCalibration& calibration, const Eigen::Vector3d& in_bin) {
   const Eigen::Vector3d q = calibration.T_base_depth.inverse() * calibration.bin->T_base_bin * in_bin;
@@ -73,6 +75,55 @@ TEST(BinCrop, RejectsANegativeMargin) {
   BinCropOptions options;
   options.margin_m = -0.01;
   EXPECT_THROW(BinCrop(options, testing::test_calibration()), std::exception);
+}
+
+TEST(BinCrop, PointsOnTheWallsJoinNoRegion) {
+  const CellCalibration calibration = testing::test_calibration();
+  const Transform& T_base_bin = calibration.bin->T_base_bin;
+  OrganizedCloud cloud;
+  cloud.width = 5;
+  cloud.height = 1;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const Eigen::Vector3d& in_bin : {Eigen::Vector3d(0.0, 0.199, 0.1),     // a box top by the wall
+                                        Eigen::Vector3d(0.0, 0.203, 0.1),     // the wall's inner face
+                                        Eigen::Vector3d(-0.305, 0.0, 0.02),   // the wall at the floor
+                                        Eigen::Vector3d(0.0, 0.21, 0.248),    // the rim's top
+                                        Eigen::Vector3d(0.0, 0.0, kNanZ)}) {  // no reading
+    cloud.points.push_back(in_bin.z() == kNanZ ? Eigen::Vector3f(nan, nan, nan) : (T_base_bin * in_bin).cast<float>());
+  }
+  const std::vector<Eigen::Vector3f> up(5, Eigen::Vector3f::UnitZ());
+  std::vector<Eigen::Vector3f> normals = up;
+  EXPECT_EQ(BinCrop(BinCropOptions{}, calibration).exclude_walls(cloud, normals), 2);
+  EXPECT_TRUE(normals[0].allFinite());
+  EXPECT_FALSE(normals[1].allFinite());
+  EXPECT_FALSE(normals[2].allFinite());
+  EXPECT_TRUE(normals[3].allFinite());
+  BinCropOptions off;
+  off.no_growth_on_walls = false;
+  normals = up;
+  EXPECT_EQ(BinCrop(off, calibration).exclude_walls(cloud, normals), 0);
+  EXPECT_TRUE(normals[1].allFinite());
+}
+
+TEST(BinCrop, ABoxPressedAgainstAWallEndsAtTheWall) {
+  // A box as tall as the wall's foot it stands against meets the wall's face at its own height.
+  const CellCalibration calibration = testing::test_calibration();
+  const Eigen::Vector3d size(0.12, 0.09, 0.15);
+  const double against_wall_y = calibration.bin->size.y() / 2.0 - size.y() / 2.0;
+  testing::SceneOptions noise;
+  noise.seed = 3;
+  const testing::Scene scene =
+      testing::render_scene("against_wall", {testing::flat_box(1, 0.05, against_wall_y, 0.0, size)}, noise);
+  // The simulated sensor's wall multipath is corrected (here there is none): the top reads flat up
+  // to the wall, 2-4 mm higher there than without the correction, level with the wall's face.
+  const DetectionResult result = Pipeline(PerceptionOptions{}, scene.calibration).detect(scene.frames);
+  ASSERT_TRUE(result.ok());
+  EXPECT_GT(result.counts.at("wall_points"), 0);
+  ASSERT_EQ(result.candidates.size(), 1u);
+  const BoxCandidate& offered = result.candidates[0];
+  const Eigen::Vector3d top_centre = scene.boxes[0].T_base_box * Eigen::Vector3d(0.0, 0.0, size.z() / 2.0);
+  EXPECT_LT((offered.T_base_face.translation() - top_centre).norm(), 0.003);
+  EXPECT_LT(offered.face_width_m, size.y() + 0.006);
 }
 
 TEST(BinCrop, ThePipelineFindsTheSameBoxesWithAndWithoutIt) {

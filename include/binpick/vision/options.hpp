@@ -4,6 +4,7 @@
 #include "binpick/core/schema.hpp"
 #include "binpick/vision/edge_fit.hpp"
 #include "binpick/vision/fusion.hpp"
+#include "binpick/vision/multipath.hpp"
 #include "binpick/vision/organized.hpp"
 #include "binpick/vision/paper_localizer.hpp"
 #include "binpick/vision/ranking.hpp"
@@ -53,6 +54,7 @@ struct PerceptionOptions {
   std::string profile = "fast";      ///< fast (ours) or paper (the reference method)
   SegmentationOptions segmentation;  ///< RGB segmenters of both profiles
   DepthRangeOptions depth_range;
+  WallMultipathOptions multipath;
   FastLocalizerOptions fast;
   PaperLocalizerOptions paper;
   RankingOptions ranking;
@@ -65,6 +67,8 @@ struct PerceptionOptions {
             schema::one_of({"fast", "paper"}));
     v.section("segmentation", segmentation, "RGB segmentation of box faces, per profile.");
     v.section("depth_range", depth_range, "Usable range of the ToF readings.");
+    v.section("multipath", multipath,
+              "The bin walls' multipath bias, removed from the depth before both profiles' stages.");
     v.section("fast", fast, "3D localization of the fast profile (organized grid, RGB outline).");
     v.section("paper", paper, "3D localization of the paper profile (PCL chain, HDBSCAN, RANSAC, Mean Shift).");
     v.section("ranking", ranking, "Pick filters and ranking, shared by both profiles.");

@@ -22,7 +22,8 @@ namespace binpick::vision {
 /// around it), and every pixel stage after this one skips pixels without a reading.
 struct BinCropOptions {
   bool enabled = true;
-  double margin_m = 0.04;  ///< kept beyond the bin's inner walls, on the floor and at the rim
+  double margin_m = 0.04;          ///< kept beyond the bin's inner walls, on the floor and at the rim
+  bool no_growth_on_walls = true;  ///< points beyond the inner walls, below the rim, join no region
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -33,6 +34,11 @@ struct BinCropOptions {
             "Kept beyond the bin's inner walls, at floor and at rim height (m): the wall tops and a little of "
             "what lies around them.",
             schema::range(0.0, 0.5));
+    v.field("no_growth_on_walls", no_growth_on_walls,
+            "Points measured beyond the bin's inner walls and more than 10 mm below its rim (the walls' inner "
+            "faces, the floor around the bin) join no region: a box pressed against a wall meets the wall's "
+            "face at its own height, and its region grew over that strip and out of the bin. Needs the bin "
+            "in the calibration.");
   }
 };
 
@@ -44,10 +50,17 @@ class BinCrop {
   const cv::Rect& roi() const { return roi_; }
   /// Zeroes CV_32FC1 metres outside roi(); returns how many readings were dropped.
   int apply(cv::Mat& depth_m) const;
+  /// Sets the normal of every point of `cloud` beyond the bin's inner walls and below its rim to NaN,
+  /// so that no region grows over it (no_growth_on_walls); returns how many were set.
+  int exclude_walls(const OrganizedCloud& cloud, std::vector<Eigen::Vector3f>& normals) const;
 
  private:
   cv::Rect roi_;
   bool whole_frame_ = true;
+  bool exclude_walls_ = false;
+  Eigen::Matrix3f bin_rotation_ = Eigen::Matrix3f::Identity();  ///< base -> bin
+  Eigen::Vector3f bin_translation_ = Eigen::Vector3f::Zero();
+  Eigen::Vector3f bin_size_ = Eigen::Vector3f::Zero();
 };
 
 /// Edge-preserving smoothing of the depth image (bilateral), against ToF noise.
