@@ -1,6 +1,6 @@
-// binpick-detect and binpick-evaluate from the command line on a simulator
-// recording: the files they write, what --per-frame lists (the boxes missed
-// too), the errors they name.
+// binpick-detect, binpick-evaluate and binpick-multipath from the command line
+// on simulator recordings: the files they write, what --per-frame lists (the
+// boxes missed too), the errors they name.
 
 #include <filesystem>
 #include <fstream>
@@ -101,6 +101,29 @@ TEST_F(DetectionTools, ErrorsNameTheFileAndTheFlag) {
       run(tool("binpick-evaluate") + " " + (root_ / "rec").string() + " --detections " + (root_ / "empty").string());
   EXPECT_EQ(judge.exit_code, 1);
   EXPECT_NE(judge.output.find((root_ / "empty" / "000000.json").string()), std::string::npos) << judge.output;
+}
+
+TEST_F(DetectionTools, MultipathMeasuresTheEmptyBinAndNamesAMissingRecording) {
+  const fs::path world = root_ / "empty_world.json";
+  std::ofstream(world) << R"({"format": "binpick-virtual-world/1", "boxes": []})";
+  const ToolRun sim = run(tool("binpick-sim") + " --world " + world.string() + " --frames 2 --depth-frames 4 --out " +
+                          (root_ / "empty_bin").string());
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const fs::path png = root_ / "multipath.png";
+  const ToolRun fit = run(tool("binpick-multipath") + " " + (root_ / "empty_bin").string() + " --png " + png.string());
+  ASSERT_EQ(fit.exit_code, 0) << fit.output;
+  // The section to paste, with the simulated sensor's 4 mm at the walls.
+  const std::size_t key = fit.output.find("wall_bias_mm: ");
+  ASSERT_NE(key, std::string::npos) << fit.output;
+  EXPECT_NEAR(std::stod(fit.output.substr(key + 14)), 4.0, 1.0) << fit.output;
+  EXPECT_NE(fit.output.find("perception:\n  multipath:\n"), std::string::npos) << fit.output;
+  EXPECT_FALSE(cv::imread(png.string()).empty());
+  // One box leaves most of the floor: still measured, the box's readings left out as not floor.
+  const ToolRun one_box = run(tool("binpick-multipath") + " " + (root_ / "rec").string());
+  EXPECT_EQ(one_box.exit_code, 0) << one_box.output;
+  const ToolRun missing = run(tool("binpick-multipath") + " " + (root_ / "nowhere").string());
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.output.find((root_ / "nowhere").string()), std::string::npos) << missing.output;
 }
 
 }  // namespace

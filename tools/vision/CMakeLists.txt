@@ -16,4 +16,7 @@ binpick_add_executable(binpick-detect
 binpick_add_executable(binpick-evaluate
   SOURCES binpick-evaluate.cpp
   DEPS binpick_vision binpick_config binpick_recording Boost::program_options nlohmann_json::nlohmann_json)
+binpick_add_executable(binpick-multipath
+  SOURCES binpick-multipath.cpp
+  DEPS binpick_vision binpick_recording Boost::program_options opencv_imgcodecs opencv_imgproc)
 # --- end 3d ---
