@@ -492,6 +492,11 @@ perception:
       border_offset_m: 0.01
       # A surrounding point this far above the face's plane is a higher surface (m). [0.001 to 0.5]
       border_height_m: 0.015
+      # A higher surface counts against the outline where it reaches to within this distance of the
+      # point above the surrounding sample (m); farther away it only hides the sample in
+      # perspective, as a tall box beside the face does along the ray (rise x the ray's slope, 40 mm
+      # for a box 20 cm higher near the bin wall). 0.5 = every higher point counts. [0 to 0.5]
+      border_reach_m: 0.02
       # A box lies flat unless its points say otherwise: when the tilt between the refitted plane
       # and the bin floor is within this chi-square (2 dof, from the fit's own residuals), the face
       # takes the floor's normal. Most boxes lie flat, a small face's plane is uncertain by several

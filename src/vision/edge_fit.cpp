@@ -303,8 +303,24 @@ double EdgeFitter::higher_border(const Face& face, const OrganizedCloud& cloud) 
     }
     const std::optional<std::size_t> index = depth_pixel(cloud, p);
     if (!index) return;
+    const double rise = axes.col(2).dot(cloud.points[*index].cast<double>() - centre);
+    if (rise > options_.border_height_m) {
+      // Higher, and over the sample, or only in front of it from the camera: a tall box beside the
+      // face hides its surroundings in perspective without lying over them, and what it hides lies
+      // rise x the ray's slope beyond its edge. The higher surface must reach to within
+      // border_reach_m of the point above the sample.
+      const Eigen::Vector3d lifted = p + axes.col(2) * rise;
+      Eigen::Vector3d towards_hit = cloud.points[*index].cast<double>() - lifted;
+      towards_hit -= axes.col(2) * axes.col(2).dot(towards_hit);
+      if (towards_hit.norm() > options_.border_reach_m) {
+        const std::optional<std::size_t> above =
+            depth_pixel(cloud, lifted + towards_hit.normalized() * options_.border_reach_m);
+        if (!above) return;
+        if (axes.col(2).dot(cloud.points[*above].cast<double>() - centre) <= rise - options_.border_height_m) return;
+      }
+      ++higher;
+    }
     ++seen;
-    if (axes.col(2).dot(cloud.points[*index].cast<double>() - centre) > options_.border_height_m) ++higher;
   };
   const int along_l = std::max(2, static_cast<int>(2.0 * half_l / kSpacing));
   const int along_w = std::max(2, static_cast<int>(2.0 * half_w / kSpacing));

@@ -324,6 +324,20 @@ TEST(EdgeFit, HigherSurfacesAroundAFaceAreMeasured) {
   EXPECT_LT(fitter.higher_border(at_wall, cloud), 0.05);
 }
 
+TEST(EdgeFit, ATallBoxBesideAFaceHidesItsSurroundingsOnlyInPerspective) {
+  // Seen from above the bin's centre, a 25 cm box 3 cm nearer the centre hides the strip along the
+  // low box's inner side; it does not lie over it.
+  const Scene scene = render_scene("low behind tall", {flat_box(1, 0.24, 0.0, 0.0, {0.10, 0.16, 0.04}),
+                                                       flat_box(2, 0.10, 0.0, 0.0, {0.10, 0.16, 0.25})});
+  const OrganizedCloud cloud = cloud_of(scene);
+  const Face behind_tall = rough_face(scene.boxes[0], {0.0, 0.0}, 0.0, 0.0);
+  EXPECT_LT(EdgeFitter({}, scene.calibration).higher_border(behind_tall, cloud), 0.05);
+  EdgeFitOptions every_higher_point;
+  every_higher_point.border_reach_m = 0.5;
+  EXPECT_GT(EdgeFitter(every_higher_point, scene.calibration).higher_border(behind_tall, cloud),
+            RankingOptions{}.max_higher_border);
+}
+
 TEST(EdgeFit, OptionsAreChecked) {
   EdgeFitOptions bad;
   bad.search_m = 0.0;

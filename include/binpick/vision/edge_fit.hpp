@@ -37,6 +37,7 @@ struct EdgeFitOptions {
   double inner_edge_ratio = 0.5;    ///< an inner line this strong (share of the best) within that band is the top edge
   double border_offset_m = 0.010;   ///< the outline's surroundings are read this far outside it
   double border_height_m = 0.015;   ///< a surrounding point this far above the face's plane is higher
+  double border_reach_m = 0.020;    ///< and counts where the higher surface reaches this near above the sample
   double floor_parallel_chi2 = 25.0;  ///< a plane this consistent with the bin floor's normal takes it (0 = never)
   double fold_chi2 = 300.0;           ///< two parts of a face whose planes differ this surely are folded (0 = never)
   double inward_check_m = 0.007;      ///< a side moved further inside the depth rectangle must leave depth off the face
@@ -85,6 +86,12 @@ struct EdgeFitOptions {
             schema::range(0.0, 0.1));
     v.field("border_height_m", border_height_m,
             "A surrounding point this far above the face's plane is a higher surface (m).", schema::range(0.001, 0.5));
+    v.field("border_reach_m", border_reach_m,
+            "A higher surface counts against the outline where it reaches to within this distance of the point "
+            "above the surrounding sample (m); farther away it only hides the sample in perspective, as a tall box "
+            "beside the face does along the ray (rise x the ray's slope, 40 mm for a box 20 cm higher near the "
+            "bin wall). 0.5 = every higher point counts.",
+            schema::range(0.0, 0.5));
     v.field("floor_parallel_chi2", floor_parallel_chi2,
             "A box lies flat unless its points say otherwise: when the tilt between the refitted plane and the bin "
             "floor is within this chi-square (2 dof, from the fit's own residuals), the face takes the floor's normal. "
