@@ -267,7 +267,7 @@ DetectionResult Pipeline::detect(const FrameSet& frames, PipelineTrace* trace_ou
   int background = 0;
   for (const auto& [reason, count] : ranking.rejected) {
     result.counts["rejected_" + reason] = count;
-    if (reason == "noise" || reason == "floor" || reason == "too_large") background += count;
+    if (reason == "noise" || reason == "floor" || reason == "bin_wall" || reason == "too_large") background += count;
   }
   result.counts["faces"] = static_cast<int>(trace.faces.size());
   result.boxes_seen = static_cast<int>(trace.faces.size()) - background;

@@ -77,6 +77,14 @@ RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
       reject("floor");
       continue;
     }
+    // Centred nearer a wall than half the narrowest face offered, or beyond it: a strip of the
+    // wall's face or its top, the bin itself (not a box seen, so an emptied bin answers EMPTY).
+    if (in_bin && bin_ &&
+        (std::abs(in_bin->x()) > bin_->size.x() / 2.0 - min_side / 2.0 ||
+         std::abs(in_bin->y()) > bin_->size.y() / 2.0 - min_side / 2.0)) {
+      reject("bin_wall");
+      continue;
+    }
     if (face.length_m > options_.max_face_size_m) {
       reject("too_large");
       continue;

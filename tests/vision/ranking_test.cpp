@@ -74,7 +74,7 @@ TEST(PickRanker, FiltersTheCupCannotUse) {
   const RankingSummary s = ranker.rank({
       face(0.0, 0.0, 0.1, 0.1, 0.045),            // narrower than 40 mm cup + 2 x 5 mm margin
       face(0.0, 0.1, 0.1, 0.1, 0.08, 0.9, 40.0),  // tilted beyond 35 deg
-      face(0.28, 0.0, 0.1, 0.04, 0.05),           // the cup would touch the +x wall
+      face(0.275, 0.0, 0.1, 0.05, 0.05),          // the cup would touch the +x wall
       face(0.0, 0.0, 0.005, 0.2, 0.2),            // the floor
       face(-0.1, -0.1, 0.1, 0.1, 0.08),           // a good one
   });
@@ -84,6 +84,19 @@ TEST(PickRanker, FiltersTheCupCannotUse) {
   EXPECT_EQ(s.rejected.at("tilted"), 1);
   EXPECT_EQ(s.rejected.at("near_wall"), 1);
   EXPECT_EQ(s.rejected.at("floor"), 1);
+}
+
+TEST(PickRanker, TheBinsWallsAreNotBoxes) {
+  const PickRanker ranker(RankingOptions{}, bin());
+  const RankingSummary s = ranker.rank({
+      face(0.301, 0.1, 0.245, 0.1, 0.05),       // a strip of the +x wall's top
+      face(-0.05, -0.19, 0.2, 0.1, 0.05, 0.9),  // the -y wall's face just below its rim: 10 mm from it
+      face(-0.1, -0.1, 0.1, 0.1, 0.08),         // a box
+  });
+  ASSERT_EQ(s.candidates.size(), 1u);
+  EXPECT_EQ(s.rejected.at("bin_wall"), 2);
+  EXPECT_EQ(s.verdicts[0], "bin_wall");
+  EXPECT_EQ(s.verdicts[1], "bin_wall");
 }
 
 TEST(PickRanker, AFaceFoldedOverARidgeIsRefused) {

@@ -100,9 +100,9 @@ struct RankingOptions {
 /// Why faces were not offered, by reason, plus what was offered.
 struct RankingSummary {
   std::vector<BoxCandidate> candidates;
-  std::map<std::string, int> rejected;  ///< "noise", "floor", "too_large", "too_small", "tilted", "near_wall",
-                                        ///< "outside_bin", "hollow", "covered"
-  std::vector<std::string> verdicts;    ///< per input face: "offered", or the reason it is not
+  std::map<std::string, int> rejected;  ///< "noise", "floor", "bin_wall", "too_large", "too_small", "tilted",
+                                        ///< "near_wall", "outside_bin", "hollow", "covered"
+  std::vector<std::string> verdicts;  ///< per input face: "offered", or the reason it is not
 };
 
 class PickRanker {
