@@ -152,10 +152,11 @@ class Pipeline::Impl {
   }
 
   /// Faces the cup could use: not the walls, not larger than a box, not the bin floor, not a
-  /// fragment of too few depth points (the ranking refuses those as noise).
+  /// fragment of too few depth points (the ranking refuses those as noise) nor a strip of a wall.
   bool is_box_face_candidate(const Face& face) const {
     if (face.T_base_face.linear()(2, 2) <= 0.5 || face.length_m >= options.ranking.max_face_size_m) return false;
     if (static_cast<int>(face.support.size()) < options.ranking.min_box_points) return false;
+    if (ranker.on_bin_wall(face)) return false;
     if (!calibration.bin) return true;
     const Eigen::Vector3d in_bin = calibration.bin->T_base_bin.inverse() * face.T_base_face.translation();
     return in_bin.z() >= options.ranking.min_box_height_m;

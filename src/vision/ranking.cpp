@@ -42,6 +42,14 @@ bool PickRanker::cup_lands_on_surface(const Face& face) const {
   return under_cup >= options_.min_cup_support * expected;
 }
 
+bool PickRanker::on_bin_wall(const Face& face) const {
+  if (!bin_) return false;
+  const double half_min_side = (options_.cup_diameter_m + 2.0 * options_.cup_margin_m) / 2.0;
+  const Eigen::Vector3d in_bin = bin_->T_base_bin.inverse() * face.T_base_face.translation();
+  return std::abs(in_bin.x()) > bin_->size.x() / 2.0 - half_min_side ||
+         std::abs(in_bin.y()) > bin_->size.y() / 2.0 - half_min_side;
+}
+
 RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
   RankingSummary summary;
   const double cos_tilt = std::cos(options_.max_tilt_deg * kDegToRad);
@@ -77,11 +85,8 @@ RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
       reject("floor");
       continue;
     }
-    // Centred nearer a wall than half the narrowest face offered, or beyond it: a strip of the
-    // wall's face or its top, the bin itself (not a box seen, so an emptied bin answers EMPTY).
-    if (in_bin && bin_ &&
-        (std::abs(in_bin->x()) > bin_->size.x() / 2.0 - min_side / 2.0 ||
-         std::abs(in_bin->y()) > bin_->size.y() / 2.0 - min_side / 2.0)) {
+    // Not a box seen, so an emptied bin answers EMPTY.
+    if (on_bin_wall(face)) {
       reject("bin_wall");
       continue;
     }

@@ -102,13 +102,16 @@ struct RankingSummary {
   std::vector<BoxCandidate> candidates;
   std::map<std::string, int> rejected;  ///< "noise", "floor", "bin_wall", "too_large", "too_small", "tilted",
                                         ///< "near_wall", "outside_bin", "hollow", "covered"
-  std::vector<std::string> verdicts;  ///< per input face: "offered", or the reason it is not
+  std::vector<std::string> verdicts;    ///< per input face: "offered", or the reason it is not
 };
 
 class PickRanker {
  public:
   PickRanker(const RankingOptions& options, std::optional<BinGeometry> bin);
   RankingSummary rank(const std::vector<Face>& faces) const;
+  /// True when the face is centred nearer a bin wall than half the narrowest face offered, or beyond
+  /// it: a strip of the wall's face or its top, the bin itself ("bin_wall", not a box seen).
+  bool on_bin_wall(const Face& face) const;
 
  private:
   /// True when `other` has enough points above `face`'s plane inside its outline.
