@@ -96,15 +96,20 @@ TEST(WallMultipath, ChangesNothingWithoutABinOrABias) {
   EXPECT_EQ(cv::countNonZero(depth != 1.2f), 0);
 }
 
-TEST(WallMultipath, TheSimulatorsEmptyBinGivesItsNumbersBack) {
-  sim::SimOptions options;  // the default sensor: 4 mm at the walls over 50 mm, and its noise
-  const sim::World world(options, {});
+/// Three captures of the world's bin, four ToF frames averaged in each, in metres.
+std::vector<cv::Mat> depth_frames(const sim::World& world) {
   std::vector<cv::Mat> frames;
   for (int k = 0; k < 3; ++k) {
     const FrameSet frame = world.render(k, 0, 4);
     frames.push_back(depth_to_metres(frame.depth.depth, frame.depth.depth_unit_m, DepthRangeOptions{}));
   }
-  const WallMultipathFit fit = fit_wall_multipath(frames, world.calibration());
+  return frames;
+}
+
+TEST(WallMultipath, TheSimulatorsEmptyBinGivesItsNumbersBack) {
+  sim::SimOptions options;  // the default sensor: 4 mm at the walls over 50 mm, and its noise
+  const sim::World world(options, {});
+  const WallMultipathFit fit = fit_wall_multipath(depth_frames(world), world.calibration());
   ASSERT_TRUE(fit.ok) << fit.why_not;
   EXPECT_GT(fit.points, 10000);
   EXPECT_NEAR(fit.wall_bias_mm, options.tof.multipath_mm, 0.8);
@@ -115,13 +120,8 @@ TEST(WallMultipath, TheSimulatorsEmptyBinGivesItsNumbersBack) {
   EXPECT_GT(fit.profile_mm[2], fit.profile_mm.back() + 2.0);  // 10-15 mm from the wall against the centre
 
   options.tof.multipath_mm = 0.0;
-  frames.clear();
   const sim::World clean(options, {});
-  for (int k = 0; k < 3; ++k) {
-    const FrameSet frame = clean.render(k, 0, 4);
-    frames.push_back(depth_to_metres(frame.depth.depth, frame.depth.depth_unit_m, DepthRangeOptions{}));
-  }
-  const WallMultipathFit none = fit_wall_multipath(frames, clean.calibration());
+  const WallMultipathFit none = fit_wall_multipath(depth_frames(clean), clean.calibration());
   ASSERT_TRUE(none.ok) << none.why_not;
   // What it finds is the noise of the readings next to the wall's foot: nothing 2 cm from it.
   EXPECT_LT(std::abs(none.wall_bias_mm * std::exp(-0.02 / none.decay_m)), 0.3);
