@@ -389,6 +389,19 @@ perception:
       # mean heights differ by this much: a line along the rectangle can also run through one box
       # with a notch (m). [0 to 0.1]
       min_axis_step_m: 0.002
+    # Regions of two levels (a thin box on a box) cut by height.
+    step_split:
+      # Cut a region in two by height where two levels fit it much better than one plane (a thin box
+      # lying on a larger one, merged in a single noisy frame).
+      enabled: true
+      # The two levels are at least this far apart (m). [0.001 to 0.5]
+      min_step_m: 0.012
+      # And at least this many times the heights' RMS about their two levels: one level's noise
+      # split in two gives 2.7, a leaning face's even slope 3.5, a 20 mm box on a box in a single
+      # frame 4-6. [0 to 100]
+      min_separation: 4.5
+      # Each level holds at least this many depth pixels. [1 to 100000]
+      min_part_px: 24
     # Robust plane per face.
     plane_fit:
       # Refits after dropping outliers. [0 to 10]

@@ -664,6 +664,105 @@ int SegmentMerger::merge(const OrganizedCloud& cloud, int segment_count, const s
   return joins;
 }
 
+int StepSplitter::split(const OrganizedCloud& cloud, Regions& regions) const {
+  if (!options_.enabled) return 0;
+  constexpr double kBin = 0.001;  // the heights' histogram: Otsu's split between its bins
+  int cuts = 0;
+  const std::size_t count = regions.pixels.size();
+  std::vector<int> component;
+  struct Bin {
+    int n = 0;
+    double sum = 0.0, sum_sq = 0.0;
+  };
+  std::vector<Bin> histogram;
+  for (std::size_t r = 0; r < count; ++r) {
+    const std::vector<int>& pixels = regions.pixels[r];
+    if (static_cast<int>(pixels.size()) < 2 * options_.min_part_px) continue;
+    double low = std::numeric_limits<double>::infinity(), high = -low;
+    for (const int i : pixels) {
+      const double h = up_.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>());
+      low = std::min(low, h);
+      high = std::max(high, h);
+    }
+    if (high - low < options_.min_step_m) continue;
+    histogram.assign(static_cast<std::size_t>((high - low) / kBin) + 1, Bin{});
+    for (const int i : pixels) {
+      const double h = up_.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>());
+      Bin& bin = histogram[static_cast<std::size_t>((h - low) / kBin)];
+      ++bin.n;
+      bin.sum += h;
+      bin.sum_sq += h * h;
+    }
+    // The split with the least squares about the two levels' means.
+    Bin total;
+    for (const Bin& bin : histogram) {
+      total.n += bin.n;
+      total.sum += bin.sum;
+      total.sum_sq += bin.sum_sq;
+    }
+    Bin below;
+    double best_ss = std::numeric_limits<double>::infinity(), best_step = 0.0;
+    std::size_t best_split = 0;
+    for (std::size_t k = 0; k + 1 < histogram.size(); ++k) {
+      below.n += histogram[k].n;
+      below.sum += histogram[k].sum;
+      below.sum_sq += histogram[k].sum_sq;
+      const int above_n = total.n - below.n;
+      if (below.n < options_.min_part_px || above_n < options_.min_part_px) continue;
+      const double above_sum = total.sum - below.sum, above_sq = total.sum_sq - below.sum_sq;
+      const double ss = (below.sum_sq - below.sum * below.sum / below.n) + (above_sq - above_sum * above_sum / above_n);
+      if (ss < best_ss) {
+        best_ss = ss;
+        best_split = k;
+        best_step = above_sum / above_n - below.sum / below.n;
+      }
+    }
+    if (!std::isfinite(best_ss) || best_step < options_.min_step_m) continue;
+    // One plane's noise split in two gives levels 2.7 of their RMS apart (a Gaussian's halves).
+    if (best_step < options_.min_separation * std::sqrt(std::max(0.0, best_ss) / total.n)) continue;
+    const double threshold = low + kBin * static_cast<double>(best_split + 1);
+    // The upper level's largest 4-connected part on the grid becomes the new region.
+    const auto upper = [&](int i) {
+      return regions.id[static_cast<std::size_t>(i)] == static_cast<int>(r) &&
+             up_.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>()) > threshold;
+    };
+    std::vector<int> best_part;
+    std::vector<std::uint8_t> visited(cloud.size(), 0);
+    for (const int seed : pixels) {
+      if (visited[static_cast<std::size_t>(seed)] || !upper(seed)) continue;
+      component.assign(1, seed);
+      visited[static_cast<std::size_t>(seed)] = 1;
+      for (std::size_t head = 0; head < component.size(); ++head) {
+        const int u = component[head] % cloud.width, v = component[head] / cloud.width;
+        const int neighbours[4][2] = {{u + 1, v}, {u - 1, v}, {u, v + 1}, {u, v - 1}};
+        for (const auto& q : neighbours) {
+          if (q[0] < 0 || q[1] < 0 || q[0] >= cloud.width || q[1] >= cloud.height) continue;
+          const int j = cloud.index(q[0], q[1]);
+          if (visited[static_cast<std::size_t>(j)] || !upper(j)) continue;
+          visited[static_cast<std::size_t>(j)] = 1;
+          component.push_back(j);
+        }
+      }
+      if (component.size() > best_part.size()) best_part.swap(component);
+    }
+    if (static_cast<int>(best_part.size()) < options_.min_part_px ||
+        static_cast<int>(pixels.size() - best_part.size()) < options_.min_part_px) {
+      continue;
+    }
+    const int id = static_cast<int>(regions.pixels.size());
+    for (const int i : best_part) regions.id[static_cast<std::size_t>(i)] = id;
+    std::vector<int> rest;
+    rest.reserve(pixels.size() - best_part.size());
+    for (const int i : pixels) {
+      if (regions.id[static_cast<std::size_t>(i)] == static_cast<int>(r)) rest.push_back(i);
+    }
+    regions.pixels[r] = std::move(rest);
+    regions.pixels.push_back(std::move(best_part));
+    ++cuts;
+  }
+  return cuts;
+}
+
 Plane PlaneFitter::fit(const OrganizedCloud& cloud, const Regions& regions, int region, const Eigen::Vector3d& up,
                        std::vector<Eigen::Vector3f>& support) const {
   const std::vector<int>& pixels = regions.pixels[static_cast<std::size_t>(region)];

@@ -32,6 +32,11 @@ std::optional<Eigen::Vector3d> level_in_depth(const CellCalibration& calibration
   return (calibration.T_base_depth.linear().transpose() * calibration.bin->T_base_bin.linear().col(2)).normalized();
 }
 
+/// The bin floor's normal in the base frame; base z without a bin.
+Eigen::Vector3d floor_up(const CellCalibration& calibration) {
+  return calibration.bin ? calibration.bin->T_base_bin.linear().col(2).normalized() : Eigen::Vector3d::UnitZ();
+}
+
 }  // namespace
 
 class Pipeline::Impl {
@@ -51,6 +56,7 @@ class Pipeline::Impl {
         grower(opts.fast.region_growing),
         merger(opts.fast.segment_merge),
         concave(opts.fast.concave_split),
+        step_splitter(opts.fast.step_split, floor_up(calib)),
         plane_fitter(opts.fast.plane_fit),
         outliner(opts.fast.outline, calib),
         seams(opts.fast.seam_split, calib),
@@ -107,6 +113,9 @@ class Pipeline::Impl {
     const int cuts = concave.split(trace.cloud, raw, planes, regions);
     result.counts["regions_cut"] = cuts;
     if (cuts > 0) fit_all();
+    const int steps = step_splitter.split(trace.cloud, regions);
+    result.counts["regions_cut_by_height"] = steps;
+    if (steps > 0) fit_all();
     result.counts["planes"] = static_cast<int>(planes.size());
     clock.lap("plane_fit");
     std::vector<Face> faces(regions.pixels.size());
@@ -201,6 +210,7 @@ class Pipeline::Impl {
   RegionGrower grower;
   SegmentMerger merger;
   ConcaveSplitter concave;
+  StepSplitter step_splitter;
   PlaneFitter plane_fitter;
   FaceOutliner outliner;
   SeamSplitter seams;

@@ -23,6 +23,7 @@ struct FastLocalizerOptions {
   RegionGrowingOptions region_growing;
   SegmentMergeOptions segment_merge;
   ConcaveSplitOptions concave_split;
+  StepSplitOptions step_split;
   PlaneFitOptions plane_fit;
   OutlineOptions outline;
   SeamSplitOptions seam_split;
@@ -41,6 +42,7 @@ struct FastLocalizerOptions {
     v.section("region_growing", region_growing, "Faces grown over the grid.");
     v.section("segment_merge", segment_merge, "Fragments of one face joined by their RGB segment.");
     v.section("concave_split", concave_split, "Regions that are not rectangles cut through their concave corners.");
+    v.section("step_split", step_split, "Regions of two levels (a thin box on a box) cut by height.");
     v.section("plane_fit", plane_fit, "Robust plane per face.");
     v.section("outline", outline, "Face centre and long side from the RGB outline.");
     v.section("seam_split", seam_split, "Faces cut along RGB seams (boxes of equal height side by side).");

@@ -465,6 +465,41 @@ class ConcaveSplitter {
   ConcaveSplitOptions options_;
 };
 
+/// A thin box lying on a larger one, in a single noisy ToF frame: the smoothing blurs the step
+/// between the two tops into a ramp, the region grows over it and its one plane is tilted by
+/// 10-15 degrees. Where the region's heights fall in two levels well apart, the upper level's
+/// largest connected part becomes a region of its own.
+struct StepSplitOptions {
+  bool enabled = true;
+  double min_step_m = 0.012;    ///< the two levels are at least this far apart
+  double min_separation = 4.5;  ///< and this many times the heights' RMS about them
+  int min_part_px = 24;         ///< each level holds at least this many pixels
+
+  template <class Visitor>
+  void describe(Visitor& v) {
+    v.field("enabled", enabled,
+            "Cut a region in two by height where two levels fit it much better than one plane (a thin box lying "
+            "on a larger one, merged in a single noisy frame).");
+    v.field("min_step_m", min_step_m, "The two levels are at least this far apart (m).", schema::range(0.001, 0.5));
+    v.field("min_separation", min_separation,
+            "And at least this many times the heights' RMS about their two levels: one level's noise split in two "
+            "gives 2.7, a leaning face's even slope 3.5, a 20 mm box on a box in a single frame 4-6.",
+            schema::range(0.0, 100.0));
+    v.field("min_part_px", min_part_px, "Each level holds at least this many depth pixels.", schema::range(1, 100000));
+  }
+};
+
+class StepSplitter {
+ public:
+  StepSplitter(const StepSplitOptions& options, const Eigen::Vector3d& up) : options_(options), up_(up) {}
+  /// Cuts regions in place (the upper parts are appended); returns the cuts made.
+  int split(const OrganizedCloud& cloud, Regions& regions) const;
+
+ private:
+  StepSplitOptions options_;
+  Eigen::Vector3d up_;  ///< the bin floor's normal: heights are measured along it
+};
+
 /// Robust plane of a region: least squares, then refits without the outliers.
 struct PlaneFitOptions {
   int refits = 2;              ///< reweighting rounds
