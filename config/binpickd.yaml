@@ -630,8 +630,9 @@ perception:
     # The cup sits at least this far inside the face's edges (m): faces narrower than the cup and
     # twice this are not offered. The pick's centre is off by ~1.5 mm; a measured width is off by
     # about 1 mm, so at 5 mm half the boxes exactly 50 mm wide (the simulator's narrowest) were
-    # refused by chance. [0 to 0.1]
-    cup_margin_m: 0.004
+    # refused by chance, and at 4 mm a 54 mm box whose side the edge fit put on a tape line 7 mm
+    # inside it (47 mm). [0 to 0.1]
+    cup_margin_m: 0.003
     # The cup stays at least this far from the bin walls (m). [0 to 0.2]
     wall_clearance_m: 0.01
     # Steepest face normal, from vertical, that is offered (deg). [0 to 90]

@@ -18,7 +18,7 @@ namespace binpick::vision {
 
 struct RankingOptions {
   double cup_diameter_m = 0.040;       ///< suction cup lip diameter
-  double cup_margin_m = 0.004;         ///< the cup must sit this far inside the face's edges
+  double cup_margin_m = 0.003;         ///< the cup must sit this far inside the face's edges
   double wall_clearance_m = 0.010;     ///< the cup must stay this far from the bin's inner walls
   double max_tilt_deg = 35.0;          ///< steepest face the tool is sent to
   double level_first_deg = 15.0;       ///< free faces tilted less than this go before steeper ones (0 = off)
@@ -42,7 +42,8 @@ struct RankingOptions {
     v.field("cup_margin_m", cup_margin_m,
             "The cup sits at least this far inside the face's edges (m): faces narrower than the cup and twice "
             "this are not offered. The pick's centre is off by ~1.5 mm; a measured width is off by about 1 mm, "
-            "so at 5 mm half the boxes exactly 50 mm wide (the simulator's narrowest) were refused by chance.",
+            "so at 5 mm half the boxes exactly 50 mm wide (the simulator's narrowest) were refused by chance, and "
+            "at 4 mm a 54 mm box whose side the edge fit put on a tape line 7 mm inside it (47 mm).",
             schema::range(0.0, 0.1));
     v.field("wall_clearance_m", wall_clearance_m, "The cup stays at least this far from the bin walls (m).",
             schema::range(0.0, 0.2));
