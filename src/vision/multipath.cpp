@@ -14,13 +14,15 @@ WallMultipathCorrector::WallMultipathCorrector(const CellCalibration& calibratio
              depth.fx > 0.0 && depth.fy > 0.0;
   if (!enabled_) return;
   const BinGeometry& bin = *calibration.bin;
-  T_bin_depth_ = bin.T_base_bin.inverse() * calibration.T_base_depth;
-  half_length_m_ = bin.size.x() / 2.0;
-  half_width_m_ = bin.size.y() / 2.0;
-  rim_height_m_ = bin.size.z();
+  const Transform T_bin_depth = bin.T_base_bin.inverse() * calibration.T_base_depth;
+  bin_rotation_ = T_bin_depth.linear().cast<float>();
+  bin_translation_ = T_bin_depth.translation().cast<float>();
+  half_length_m_ = static_cast<float>(bin.size.x() / 2.0);
+  half_width_m_ = static_cast<float>(bin.size.y() / 2.0);
+  rim_height_m_ = static_cast<float>(bin.size.z());
   // Tabulated to 8 decay lengths (the bias is then below 0.04 % of the wall's) in steps of 1/200 of
   // one: the nearest entry is within 0.25 % of the exponential, a few micrometres.
-  lut_step_m_ = options.decay_m / 200.0;
+  inverse_lut_step_ = static_cast<float>(200.0 / options.decay_m);
   bias_lut_.resize(1601);
   for (std::size_t i = 0; i < bias_lut_.size(); ++i) {
     bias_lut_[i] = static_cast<float>(options.wall_bias_mm * 0.001 * std::exp(-static_cast<double>(i) / 200.0));
@@ -37,24 +39,21 @@ WallMultipathCorrector::WallMultipathCorrector(const CellCalibration& calibratio
   }
 }
 
+std::optional<float> WallMultipathCorrector::bias_in_bin(const Eigen::Vector3f& p) const {
+  const float to_wall = std::min(half_length_m_ - std::abs(p.x()), half_width_m_ - std::abs(p.y()));
+  if (to_wall <= 0.0f || p.z() >= rim_height_m_) return std::nullopt;
+  const int step =
+      std::min(static_cast<int>(to_wall * inverse_lut_step_ + 0.5f), static_cast<int>(bias_lut_.size()) - 1);
+  return bias_lut_[static_cast<std::size_t>(step)];
+}
+
 double WallMultipathCorrector::range_bias_m(const Eigen::Vector3d& p_depth) const {
   if (!enabled_) return 0.0;
-  const Eigen::Vector3d p = T_bin_depth_ * p_depth;
-  const double to_wall = std::min(half_length_m_ - std::abs(p.x()), half_width_m_ - std::abs(p.y()));
-  if (to_wall <= 0.0 || p.z() >= rim_height_m_) return 0.0;
-  const auto step = static_cast<std::size_t>(std::lround(to_wall / lut_step_m_));
-  return bias_lut_[std::min(step, bias_lut_.size() - 1)];
+  return static_cast<double>(bias_in_bin(bin_rotation_ * p_depth.cast<float>() + bin_translation_).value_or(0.0f));
 }
 
 int WallMultipathCorrector::correct(cv::Mat& depth_m) const {
   if (!enabled_ || depth_m.type() != CV_32FC1 || static_cast<std::size_t>(depth_m.total()) != rays_.size()) return 0;
-  const Eigen::Matrix3f rotation = T_bin_depth_.linear().cast<float>();
-  const Eigen::Vector3f translation = T_bin_depth_.translation().cast<float>();
-  const auto half_length = static_cast<float>(half_length_m_);
-  const auto half_width = static_cast<float>(half_width_m_);
-  const auto rim = static_cast<float>(rim_height_m_);
-  const auto inverse_step = static_cast<float>(1.0 / lut_step_m_);
-  const auto last = static_cast<int>(bias_lut_.size()) - 1;
   std::vector<int> changed(static_cast<std::size_t>(depth_m.rows), 0);
   detail::for_each_index(depth_m.rows, [&](int v) {
     auto* row = depth_m.ptr<float>(v);
@@ -62,12 +61,10 @@ int WallMultipathCorrector::correct(cv::Mat& depth_m) const {
       const float z = row[u];
       if (!(z > 0.0f)) continue;
       const std::size_t i = static_cast<std::size_t>(v * depth_m.cols + u);
-      const Eigen::Vector3f p = rotation * (rays_[i] * z) + translation;
-      const float to_wall = std::min(half_length - std::abs(p.x()), half_width - std::abs(p.y()));
-      if (to_wall <= 0.0f || p.z() >= rim) continue;
-      const int step = std::min(static_cast<int>(to_wall * inverse_step + 0.5f), last);
+      const std::optional<float> bias = bias_in_bin(bin_rotation_ * (rays_[i] * z) + bin_translation_);
+      if (!bias) continue;
       // The bias lies along the ray: depth shrinks by range bias / |ray|.
-      row[u] = z - bias_lut_[static_cast<std::size_t>(step)] / ray_lengths_[i];
+      row[u] = z - *bias / ray_lengths_[i];
       ++changed[static_cast<std::size_t>(v)];
     }
   });

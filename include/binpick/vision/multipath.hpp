@@ -7,6 +7,7 @@
 // any stage sees it, and measured on the floor of an empty bin
 // (binpick-multipath).
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,12 +54,16 @@ class WallMultipathCorrector {
   int correct(cv::Mat& depth_m) const;
 
  private:
+  /// The bias (m) of a point in the bin's frame; nothing outside its footprint or above its rim.
+  std::optional<float> bias_in_bin(const Eigen::Vector3f& p_bin) const;
+
   bool enabled_ = false;
-  Transform T_bin_depth_ = Transform::Identity();
-  double half_length_m_ = 0.0;
-  double half_width_m_ = 0.0;
-  double rim_height_m_ = 0.0;
-  double lut_step_m_ = 0.0;
+  Eigen::Matrix3f bin_rotation_ = Eigen::Matrix3f::Identity();  ///< depth frame -> bin frame
+  Eigen::Vector3f bin_translation_ = Eigen::Vector3f::Zero();
+  float half_length_m_ = 0.0f;
+  float half_width_m_ = 0.0f;
+  float rim_height_m_ = 0.0f;
+  float inverse_lut_step_ = 0.0f;      ///< table entries per metre of distance to the wall
   std::vector<float> bias_lut_;        ///< range bias (m) against the distance to the wall
   std::vector<Eigen::Vector3f> rays_;  ///< per depth pixel, the ray at z = 1
   std::vector<float> ray_lengths_;     ///< |ray|: range per unit of depth
