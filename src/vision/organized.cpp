@@ -675,19 +675,25 @@ int StepSplitter::split(const OrganizedCloud& cloud, Regions& regions) const {
     double sum = 0.0, sum_sq = 0.0;
   };
   std::vector<Bin> histogram;
+  // Every region pixel's height, once: the histogram and the upper part's search both read it.
+  std::vector<double> height(cloud.size(), 0.0);
+  for (std::size_t r = 0; r < count; ++r) {
+    for (const int i : regions.pixels[r]) {
+      height[static_cast<std::size_t>(i)] = up_.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>());
+    }
+  }
   for (std::size_t r = 0; r < count; ++r) {
     const std::vector<int>& pixels = regions.pixels[r];
     if (static_cast<int>(pixels.size()) < 2 * options_.min_part_px) continue;
     double low = std::numeric_limits<double>::infinity(), high = -low;
     for (const int i : pixels) {
-      const double h = up_.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>());
-      low = std::min(low, h);
-      high = std::max(high, h);
+      low = std::min(low, height[static_cast<std::size_t>(i)]);
+      high = std::max(high, height[static_cast<std::size_t>(i)]);
     }
     if (high - low < options_.min_step_m) continue;
     histogram.assign(static_cast<std::size_t>((high - low) / kBin) + 1, Bin{});
     for (const int i : pixels) {
-      const double h = up_.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>());
+      const double h = height[static_cast<std::size_t>(i)];
       Bin& bin = histogram[static_cast<std::size_t>((h - low) / kBin)];
       ++bin.n;
       bin.sum += h;
@@ -724,7 +730,7 @@ int StepSplitter::split(const OrganizedCloud& cloud, Regions& regions) const {
     // The upper level's largest 4-connected part on the grid becomes the new region.
     const auto upper = [&](int i) {
       return regions.id[static_cast<std::size_t>(i)] == static_cast<int>(r) &&
-             up_.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>()) > threshold;
+             height[static_cast<std::size_t>(i)] > threshold;
     };
     std::vector<int> best_part;
     std::vector<std::uint8_t> visited(cloud.size(), 0);
