@@ -670,6 +670,11 @@ perception:
     # A face with more than this share of its outline against a higher surface may be partly hidden
     # or have a box on it: offered only when no other face is (1 = off). [0 to 1]
     max_higher_border: 0.25
+    # A face tilted at least level_first_deg that rises towards a lower face and has points above
+    # that face's plane within this distance of its outline leans on its box: the lower face is
+    # covered. The lower face's outline stops where the leaning box hides it, short of the box's
+    # edge it rests on (m; 0 = off). [0 to 0.2]
+    lean_reach_m: 0.025
     # A face with more than this share of the depth points inside it well above its plane
     # (perception.fast.edge_fit.raised_height_m) carries something, even where no face was found for
     # it: covered (1 = off). ToF noise alone puts well under 1 % there. [0 to 1]

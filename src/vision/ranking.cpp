@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace binpick::vision {
 
@@ -12,18 +13,50 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 PickRanker::PickRanker(const RankingOptions& options, std::optional<BinGeometry> bin)
     : options_(options), bin_(std::move(bin)) {}
 
-bool PickRanker::covers(const Face& other, const Face& face) const {
+bool PickRanker::over(const std::vector<Eigen::Vector3f>& points, const Face& face, double grow_m) const {
   const Transform face_from_base = face.T_base_face.inverse();
-  const double half_length = face.length_m / 2.0;
-  const double half_width = face.width_m / 2.0;
+  const double half_length = face.length_m / 2.0 + grow_m;
+  const double half_width = face.width_m / 2.0 + grow_m;
   int above = 0;
-  for (const auto& p : other.support) {
+  for (const auto& p : points) {
     const Eigen::Vector3d q = face_from_base * p.cast<double>();
     if (q.z() > options_.stack_threshold_m && std::abs(q.x()) < half_length && std::abs(q.y()) < half_width) {
       if (++above >= options_.min_cover_points) return true;
     }
   }
   return false;
+}
+
+bool PickRanker::covers(const Face& other, const Face& face) const { return over(other.support, face, 0.0); }
+
+bool PickRanker::leans_on(const Face& other, const Face& face) const {
+  if (options_.lean_reach_m <= 0.0) return false;
+  // A box's face, not a fragment, a strip of the bin's wall or two faces in one; leaning on a
+  // level face (leaning boxes leaning on each other are left to the other rules).
+  if (static_cast<int>(other.support.size()) < options_.min_box_points || on_bin_wall(other) ||
+      other.fold_deg > options_.max_fold_deg) {
+    return false;
+  }
+  const double sin_level = std::sin(options_.level_first_deg * kDegToRad);
+  if (face.T_base_face.linear().col(2).head<2>().norm() >= sin_level) return false;
+  // A plane's normal leans towards its lower side: the face rises along the opposite direction,
+  // and a box leaning on another rises towards it.
+  const Eigen::Vector3d normal = other.T_base_face.linear().col(2);
+  const Eigen::Vector2d downhill = normal.head<2>();
+  if (downhill.norm() < sin_level) return false;
+  const Eigen::Vector2d uphill = -downhill.normalized();
+  const Eigen::Vector2d towards_face = (face.T_base_face.translation() - other.T_base_face.translation()).head<2>();
+  constexpr double kCosCone = 0.5;  // within 60 deg of straight uphill
+  if (uphill.dot(towards_face) < kCosCone * towards_face.norm()) return false;
+  // Its upper end reaches over the face's plane to near its outline: the points there lie at the
+  // top of the leaning face, where it rests (a leaning box passing beside a face is near it lower down).
+  double top = -std::numeric_limits<double>::infinity();
+  for (const auto& p : other.support) top = std::max(top, uphill.dot(p.head<2>().cast<double>()));
+  std::vector<Eigen::Vector3f> upper_end;
+  for (const auto& p : other.support) {
+    if (uphill.dot(p.head<2>().cast<double>()) >= top - 2.0 * options_.lean_reach_m) upper_end.push_back(p);
+  }
+  return over(upper_end, face, options_.lean_reach_m);
 }
 
 bool PickRanker::cup_lands_on_surface(const Face& face) const {
@@ -143,7 +176,7 @@ RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
     }
     bool free = face.raised_share <= options_.max_raised_share;
     for (std::size_t j = 0; j < faces.size() && free; ++j) {
-      if (j != k && covers(faces[j], face)) free = false;
+      if (j != k && (covers(faces[j], face) || leans_on(faces[j], face))) free = false;
     }
     if (!free) {
       reject("covered");

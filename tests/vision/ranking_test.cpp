@@ -114,6 +114,24 @@ TEST(PickRanker, AFaceFoldedOverARidgeIsRefused) {
   EXPECT_EQ(PickRanker(never, bin()).rank({ridge, slightly}).candidates.size(), 2u);
 }
 
+TEST(PickRanker, AFaceABoxLeansOnIsCovered) {
+  // A level top whose outline stops at y = 0.05, where a box leaning at 30 deg hides it: the
+  // leaning top rises towards it, its upper edge 10 mm short of the outline and 35 mm above it.
+  const Face level = face(0.0, 0.10, 0.10, 0.12, 0.10);
+  const Face leaning = face(0.0, -0.0033, 0.11, 0.12, 0.10, 0.9, 30.0);
+  const RankingSummary s = PickRanker(RankingOptions{}, bin()).rank({level, leaning});
+  EXPECT_EQ(s.verdicts[0], "covered");
+  EXPECT_EQ(s.verdicts[1], "offered");
+  // Leaning the other way (its lower edge beside the face), or 60 mm farther off: not on it.
+  const Face away = face(0.0, -0.0033, 0.11, 0.12, 0.10, 0.9, -30.0);
+  EXPECT_EQ(PickRanker(RankingOptions{}, bin()).rank({level, away}).verdicts[0], "offered");
+  const Face far = face(0.0, -0.0633, 0.11, 0.12, 0.10, 0.9, 30.0);
+  EXPECT_EQ(PickRanker(RankingOptions{}, bin()).rank({level, far}).verdicts[0], "offered");
+  RankingOptions off;
+  off.lean_reach_m = 0.0;
+  EXPECT_EQ(PickRanker(off, bin()).rank({level, leaning}).verdicts[0], "offered");
+}
+
 TEST(PickRanker, ARingWithNothingUnderTheCupIsRefused) {
   Face ring = face(0.0, 0.0, 0.25, 0.2, 0.2);
   std::erase_if(ring.support, [](const Eigen::Vector3f& p) { return p.head<2>().norm() < 0.06f; });

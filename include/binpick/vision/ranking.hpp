@@ -32,6 +32,7 @@ struct RankingOptions {
   double min_cup_support = 0.5;        ///< share of the face's point density that must lie under the cup
   int min_box_points = 30;             ///< fewer depth points make noise or a wall edge, not a box
   double max_higher_border = 0.25;     ///< a face with more of its outline against higher surfaces may be hidden
+  double lean_reach_m = 0.025;         ///< a leaning face rising to within this of a face's outline leans on it
   double max_fold_deg = 20.0;          ///< a face whose parts' planes differ more is two faces (a box's ridge)
   double max_raised_share = 0.08;      ///< a face with more of its points well above it carries something
   double max_sunken_share = 0.03;      ///< an image-outlined face with fewer points below it lost its depth, no hole
@@ -85,6 +86,12 @@ struct RankingOptions {
             "A face with more than this share of its outline against a higher surface may be partly hidden or have "
             "a box on it: offered only when no other face is (1 = off).",
             schema::range(0.0, 1.0));
+    v.field("lean_reach_m", lean_reach_m,
+            "A face tilted at least level_first_deg that rises towards a lower face and has points above that "
+            "face's plane within this distance of its outline leans on its box: the lower face is covered. The "
+            "lower face's outline stops where the leaning box hides it, short of the box's edge it rests on "
+            "(m; 0 = off).",
+            schema::range(0.0, 0.2));
     v.field("max_raised_share", max_raised_share,
             "A face with more than this share of the depth points inside it well above its plane "
             "(perception.fast.edge_fit.raised_height_m) carries something, even where no face was found for it: "
@@ -115,8 +122,14 @@ class PickRanker {
   bool on_bin_wall(const Face& face) const;
 
  private:
+  /// True when min_cover_points of `points` lie above `face`'s plane (by stack_threshold_m) within
+  /// its outline grown by `grow_m`.
+  bool over(const std::vector<Eigen::Vector3f>& points, const Face& face, double grow_m) const;
   /// True when `other` has enough points above `face`'s plane inside its outline.
   bool covers(const Face& other, const Face& face) const;
+  /// True when `other` is a leaning face that rises towards `face` and reaches over its plane to
+  /// within lean_reach_m of its outline: a box leaning on the box of `face`.
+  bool leans_on(const Face& other, const Face& face) const;
   /// True when the face was measured under the cup (not a ring or an L with a hole at its centre).
   bool cup_lands_on_surface(const Face& face) const;
 
