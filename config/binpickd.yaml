@@ -407,6 +407,19 @@ perception:
       min_separation: 4.5
       # Each level holds at least this many depth pixels. [1 to 100000]
       min_part_px: 24
+    # Regions on two planes (the top and a side of a leaning box) cut by normal.
+    fold_split:
+      # Cut a region in two where its normals fall in two groups well apart (the top and a side of a
+      # leaning box, grown round their common edge).
+      enabled: true
+      # The two groups' mean normals, and the planes fitted to their parts' points, are at least
+      # this far apart (deg): a leaning box's top and side are 90 apart; the halves of a small noisy
+      # face may have normals that far apart, but their points lie on one plane. [5 to 90]
+      min_angle_deg: 30
+      # Each group's part holds at least this many depth pixels. [1 to 100000]
+      min_part_px: 24
+      # Regions with more depth pixels are the floor or a wall: not cut. [10 to 1e+06]
+      max_region_px: 6000
     # Robust plane per face.
     plane_fit:
       # Refits after dropping outliers. [0 to 10]

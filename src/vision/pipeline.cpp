@@ -57,6 +57,7 @@ class Pipeline::Impl {
         merger(opts.fast.segment_merge),
         concave(opts.fast.concave_split),
         step_splitter(opts.fast.step_split, floor_up(calib)),
+        fold_splitter(opts.fast.fold_split),
         plane_fitter(opts.fast.plane_fit),
         outliner(opts.fast.outline, calib),
         seams(opts.fast.seam_split, calib),
@@ -113,9 +114,22 @@ class Pipeline::Impl {
     const int cuts = concave.split(trace.cloud, raw, planes, regions);
     result.counts["regions_cut"] = cuts;
     if (cuts > 0) fit_all();
+    // The step and fold splits only shrink regions and add new ones: only those are refitted.
+    std::vector<std::size_t> sizes(regions.pixels.size());
+    for (std::size_t r = 0; r < sizes.size(); ++r) sizes[r] = regions.pixels[r].size();
     const int steps = step_splitter.split(trace.cloud, regions);
     result.counts["regions_cut_by_height"] = steps;
-    if (steps > 0) fit_all();
+    const int folds = fold_splitter.split(trace.cloud, normal_grid, regions);
+    result.counts["regions_cut_at_folds"] = folds;
+    if (steps + folds > 0) {
+      planes.resize(regions.pixels.size());
+      supports.resize(regions.pixels.size());
+      for_each_index(static_cast<int>(regions.pixels.size()), [&](int r) {
+        const auto k = static_cast<std::size_t>(r);
+        if (k < sizes.size() && regions.pixels[k].size() == sizes[k]) return;
+        planes[k] = plane_fitter.fit(trace.cloud, regions, r, Eigen::Vector3d::UnitZ(), supports[k]);
+      });
+    }
     result.counts["planes"] = static_cast<int>(planes.size());
     clock.lap("plane_fit");
     std::vector<Face> faces(regions.pixels.size());
@@ -211,6 +225,7 @@ class Pipeline::Impl {
   SegmentMerger merger;
   ConcaveSplitter concave;
   StepSplitter step_splitter;
+  FoldSplitter fold_splitter;
   PlaneFitter plane_fitter;
   FaceOutliner outliner;
   SeamSplitter seams;

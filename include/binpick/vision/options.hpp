@@ -24,6 +24,7 @@ struct FastLocalizerOptions {
   SegmentMergeOptions segment_merge;
   ConcaveSplitOptions concave_split;
   StepSplitOptions step_split;
+  FoldSplitOptions fold_split;
   PlaneFitOptions plane_fit;
   OutlineOptions outline;
   SeamSplitOptions seam_split;
@@ -43,6 +44,7 @@ struct FastLocalizerOptions {
     v.section("segment_merge", segment_merge, "Fragments of one face joined by their RGB segment.");
     v.section("concave_split", concave_split, "Regions that are not rectangles cut through their concave corners.");
     v.section("step_split", step_split, "Regions of two levels (a thin box on a box) cut by height.");
+    v.section("fold_split", fold_split, "Regions on two planes (the top and a side of a leaning box) cut by normal.");
     v.section("plane_fit", plane_fit, "Robust plane per face.");
     v.section("outline", outline, "Face centre and long side from the RGB outline.");
     v.section("seam_split", seam_split, "Faces cut along RGB seams (boxes of equal height side by side).");

@@ -507,6 +507,44 @@ class StepSplitter {
   Eigen::Vector3d up_;  ///< the bin floor's normal: heights are measured along it
 };
 
+/// A leaning box shows its top and a side that meet at a convex edge; the depth there is
+/// continuous, the smoothed normals turn over a few pixels and the region grows round the edge:
+/// one region on two planes, whose one plane is neither face. Where a region's normals fall in two
+/// groups well apart, each group's largest connected part becomes a region.
+struct FoldSplitOptions {
+  bool enabled = true;
+  double min_angle_deg = 30.0;  ///< the two groups' mean normals are at least this far apart
+  int min_part_px = 24;         ///< each group's part holds at least this many pixels
+  int max_region_px = 6000;     ///< larger regions are the floor or a wall and are left alone
+
+  template <class Visitor>
+  void describe(Visitor& v) {
+    v.field("enabled", enabled,
+            "Cut a region in two where its normals fall in two groups well apart (the top and a side of a leaning "
+            "box, grown round their common edge).");
+    v.field("min_angle_deg", min_angle_deg,
+            "The two groups' mean normals, and the planes fitted to their parts' points, are at least this far apart "
+            "(deg): a leaning box's top and side are 90 apart; the halves of a small noisy face may have normals that "
+            "far apart, but their points lie on one plane.",
+            schema::range(5.0, 90.0));
+    v.field("min_part_px", min_part_px, "Each group's part holds at least this many depth pixels.",
+            schema::range(1, 100000));
+    v.field("max_region_px", max_region_px, "Regions with more depth pixels are the floor or a wall: not cut.",
+            schema::range(10, 1000000));
+  }
+};
+
+class FoldSplitter {
+ public:
+  explicit FoldSplitter(const FoldSplitOptions& options) : options_(options) {}
+  /// Cuts regions in place (the second parts are appended; pixels in neither part leave their
+  /// region); returns the cuts made. `normals` per grid pixel, as the region grower read them.
+  int split(const OrganizedCloud& cloud, const std::vector<Eigen::Vector3f>& normals, Regions& regions) const;
+
+ private:
+  FoldSplitOptions options_;
+};
+
 /// Robust plane of a region: least squares, then refits without the outliers.
 struct PlaneFitOptions {
   int refits = 2;              ///< reweighting rounds
