@@ -331,11 +331,6 @@ perception:
       step_px: 3
       # A neighbour farther than this lies across a depth edge (m). [0.001 to 0.5]
       max_depth_jump_m: 0.02
-      # The neighbours on both sides of a pixel are continuous with it when their two steps in range
-      # differ by less than this, however large the steps: a face steeper than about 45 deg steps
-      # more than max_depth_jump_m over the stencil and had no normals. At an edge or a fold the
-      # steps differ (m; 0 = only max_depth_jump_m). [0 to 0.5]
-      max_step_change_m: 0.012
       # Average each normal with its continuous 3x3 neighbours.
       smooth: true
     # Faces grown over the grid.

@@ -412,20 +412,10 @@ std::vector<Eigen::Vector3f> OrganizedNormals::compute(const OrganizedCloud& clo
   const auto difference = [&](int i, int forward, int backward, bool has_forward, bool has_backward,
                               Eigen::Vector3f& out) {
     const Eigen::Vector3f& p = cloud.points[static_cast<std::size_t>(i)];
-    const bool has_f = has_forward && cloud.valid(static_cast<std::size_t>(forward));
-    const bool has_b = has_backward && cloud.valid(static_cast<std::size_t>(backward));
-    // On both sides: continuous where the two steps agree, however steep the face (a 50 deg face
-    // steps 23 mm over 3 pixels); an edge or a fold breaks the agreement. Else each side alone.
-    if (has_f && has_b && options_.max_step_change_m > 0.0) {
-      const float step_f = range[static_cast<std::size_t>(forward)] - range[static_cast<std::size_t>(i)];
-      const float step_b = range[static_cast<std::size_t>(i)] - range[static_cast<std::size_t>(backward)];
-      if (std::abs(step_f - step_b) < static_cast<float>(options_.max_step_change_m)) {
-        out = cloud.points[static_cast<std::size_t>(forward)] - cloud.points[static_cast<std::size_t>(backward)];
-        return true;
-      }
-    }
-    const bool f = has_f && continuous_at(static_cast<std::size_t>(i), static_cast<std::size_t>(forward));
-    const bool b = has_b && continuous_at(static_cast<std::size_t>(i), static_cast<std::size_t>(backward));
+    const bool f = has_forward && cloud.valid(static_cast<std::size_t>(forward)) &&
+                   continuous_at(static_cast<std::size_t>(i), static_cast<std::size_t>(forward));
+    const bool b = has_backward && cloud.valid(static_cast<std::size_t>(backward)) &&
+                   continuous_at(static_cast<std::size_t>(i), static_cast<std::size_t>(backward));
     if (f && b) {
       out = cloud.points[static_cast<std::size_t>(forward)] - cloud.points[static_cast<std::size_t>(backward)];
     } else if (f) {

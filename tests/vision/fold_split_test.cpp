@@ -1,6 +1,6 @@
-// FoldSplitter on a hand-made grid with the pipeline's own normals: the top and a side of a
-// leaning box, grown into one region round their common edge, are cut apart along the edge;
-// a noisy level face, a leaning face and a gentle bend are left whole.
+// FoldSplitter on a hand-made grid with the pipeline's own normals: a leaning box's top and the
+// face beyond it, grown into one region round their common convex edge, are cut apart along the
+// edge; a noisy level face, a leaning face and a gentle bend are left whole.
 
 #include <cmath>
 #include <random>
@@ -47,8 +47,9 @@ int split(Grid& grid, const FoldSplitOptions& options = {}) {
   return FoldSplitter(options).split(grid.cloud, grid.normals, grid.regions);
 }
 
-/// A leaning box's top (rising at `top_deg` towards u = kRidge) and its side beyond (falling at
-/// `side_deg`), the side narrower, as the camera sees a box leaning on another.
+/// A leaning box's top (rising at `top_deg` towards u = kRidge) and a face beyond it falling at
+/// `side_deg`, narrower, meeting at a convex edge (no steeper than 45 deg: steeper faces have
+/// no normals on a 6.5 mm grid).
 constexpr int kRidge = 26;
 double ridge(int u, double top_deg, double side_deg) {
   const double at_ridge = 0.1 + kRidge * kPitch * std::tan(top_deg * kDegToRad);
@@ -56,8 +57,8 @@ double ridge(int u, double top_deg, double side_deg) {
                      : at_ridge - (u - kRidge) * kPitch * std::tan(side_deg * kDegToRad);
 }
 
-TEST(FoldSplit, TheTopAndTheSideOfALeaningBoxAreCutApartAtTheirEdge) {
-  Grid grid([](int u, int) { return ridge(u, 37.0, 53.0); }, 0.002);
+TEST(FoldSplit, TwoFacesMeetingAtAConvexEdgeAreCutApartThere) {
+  Grid grid([](int u, int) { return ridge(u, 30.0, 40.0); }, 0.002);
   ASSERT_EQ(split(grid), 1);
   ASSERT_EQ(grid.regions.pixels.size(), 2u);
   // Each part lies on one side of the edge but for the pixels the normals blur across it; the
@@ -78,7 +79,7 @@ TEST(FoldSplit, TheTopAndTheSideOfALeaningBoxAreCutApartAtTheirEdge) {
 
   FoldSplitOptions off;
   off.enabled = false;
-  Grid whole([](int u, int) { return ridge(u, 37.0, 53.0); }, 0.002);
+  Grid whole([](int u, int) { return ridge(u, 30.0, 40.0); }, 0.002);
   EXPECT_EQ(split(whole, off), 0);
 }
 

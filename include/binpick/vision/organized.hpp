@@ -221,22 +221,15 @@ class HoleFiller {
 
 /// Normals from pixel neighbourhoods (central differences on the grid, one-sided at edges).
 struct OrganizedNormalsOptions {
-  int step_px = 3;                   ///< half-width of the difference stencil
-  double max_depth_jump_m = 0.02;    ///< a neighbour farther than this is across an edge
-  bool smooth = true;                ///< average each normal with its continuous 3x3 neighbours
-  double max_step_change_m = 0.012;  ///< neighbours on both sides stepping this alike are continuous (0: off)
+  int step_px = 3;                 ///< half-width of the difference stencil
+  double max_depth_jump_m = 0.02;  ///< a neighbour farther than this is across an edge
+  bool smooth = true;              ///< average each normal with its continuous 3x3 neighbours
 
   template <class Visitor>
   void describe(Visitor& v) {
     v.field("step_px", step_px, "Half-width of the central-difference stencil (pixels).", schema::range(1, 8));
     v.field("max_depth_jump_m", max_depth_jump_m, "A neighbour farther than this lies across a depth edge (m).",
             schema::range(0.001, 0.5));
-    v.field("max_step_change_m", max_step_change_m,
-            "The neighbours on both sides of a pixel are continuous with it when their two steps in range differ by "
-            "less than this, however large the steps: a face steeper than about 45 deg steps more than "
-            "max_depth_jump_m over the stencil and had no normals. At an edge or a fold the steps differ (m; 0 = "
-            "only max_depth_jump_m).",
-            schema::range(0.0, 0.5));
     v.field("smooth", smooth, "Average each normal with its continuous 3x3 neighbours.");
   }
 };
