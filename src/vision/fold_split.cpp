@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "grid_component.hpp"
+
 #include "binpick/vision/face.hpp"
 #include "binpick/vision/organized.hpp"
 
@@ -84,19 +86,8 @@ int FoldSplitter::split(const OrganizedCloud& cloud, const std::vector<Eigen::Ve
     for (const int seed : pixels) {
       const int group = group_of[static_cast<std::size_t>(seed)];
       if (group < 0 || visited[static_cast<std::size_t>(seed)]) continue;
-      component.assign(1, seed);
-      visited[static_cast<std::size_t>(seed)] = 1;
-      for (std::size_t head = 0; head < component.size(); ++head) {
-        const int u = component[head] % cloud.width, v = component[head] / cloud.width;
-        const int neighbours[4][2] = {{u + 1, v}, {u - 1, v}, {u, v + 1}, {u, v - 1}};
-        for (const auto& q : neighbours) {
-          if (q[0] < 0 || q[1] < 0 || q[0] >= cloud.width || q[1] >= cloud.height) continue;
-          const auto j = static_cast<std::size_t>(cloud.index(q[0], q[1]));
-          if (visited[j] || group_of[j] != group) continue;
-          visited[j] = 1;
-          component.push_back(static_cast<int>(j));
-        }
-      }
+      detail::grow_component(
+          cloud, seed, [&](int j) { return group_of[static_cast<std::size_t>(j)] == group; }, visited, component);
       std::vector<int>& part = parts[group];
       if (component.size() > part.size()) part.swap(component);
     }

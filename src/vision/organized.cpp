@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 
+#include "grid_component.hpp"
 #include "image_sampling.hpp"
 #include "parallel.hpp"
 #include <opencv2/core/hal/intrin.hpp>
@@ -736,19 +737,7 @@ int StepSplitter::split(const OrganizedCloud& cloud, Regions& regions) const {
     std::vector<std::uint8_t> visited(cloud.size(), 0);
     for (const int seed : pixels) {
       if (visited[static_cast<std::size_t>(seed)] || !upper(seed)) continue;
-      component.assign(1, seed);
-      visited[static_cast<std::size_t>(seed)] = 1;
-      for (std::size_t head = 0; head < component.size(); ++head) {
-        const int u = component[head] % cloud.width, v = component[head] / cloud.width;
-        const int neighbours[4][2] = {{u + 1, v}, {u - 1, v}, {u, v + 1}, {u, v - 1}};
-        for (const auto& q : neighbours) {
-          if (q[0] < 0 || q[1] < 0 || q[0] >= cloud.width || q[1] >= cloud.height) continue;
-          const int j = cloud.index(q[0], q[1]);
-          if (visited[static_cast<std::size_t>(j)] || !upper(j)) continue;
-          visited[static_cast<std::size_t>(j)] = 1;
-          component.push_back(j);
-        }
-      }
+      detail::grow_component(cloud, seed, upper, visited, component);
       if (component.size() > best_part.size()) best_part.swap(component);
     }
     if (static_cast<int>(best_part.size()) < options_.min_part_px ||

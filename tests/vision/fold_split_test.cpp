@@ -3,8 +3,8 @@
 // edge; a noisy level face, a leaning face and a gentle bend are left whole.
 
 #include <cmath>
-#include <random>
 
+#include "region_grid.hpp"
 #include <gtest/gtest.h>
 
 #include "binpick/vision/organized.hpp"
@@ -12,35 +12,18 @@
 namespace binpick::vision {
 namespace {
 
-constexpr int kWidth = 40, kHeight = 30;
-constexpr double kPitch = 0.0065;  // a ToF pixel at the bin
+using namespace testing;  // the grid's size and pitch
 constexpr double kDegToRad = M_PI / 180.0;
 
 /// One region over the whole grid with heights height(u, v) plus Gaussian noise (fixed seed),
 /// and the normals the pipeline would compute for it, seen from 1 m above.
-struct Grid {
-  OrganizedCloud cloud;
-  Regions regions;
+struct Grid : testing::RegionGrid {
   std::vector<Eigen::Vector3f> normals;
 
   template <class Height>
-  Grid(Height height, double noise_m) {
-    cloud.width = kWidth;
-    cloud.height = kHeight;
-    std::mt19937 random(11);
-    std::normal_distribution<double> noise(0.0, noise_m);
-    regions.pixels.emplace_back();
-    for (int v = 0; v < kHeight; ++v) {
-      for (int u = 0; u < kWidth; ++u) {
-        cloud.points.emplace_back(static_cast<float>(u * kPitch), static_cast<float>(v * kPitch),
-                                  static_cast<float>(height(u, v) + noise(random)));
-        regions.pixels[0].push_back(cloud.index(u, v));
-      }
-    }
-    cloud.valid_count = static_cast<int>(cloud.points.size());
-    regions.id.assign(cloud.points.size(), 0);
-    normals = OrganizedNormals(OrganizedNormalsOptions{}).compute(cloud, Eigen::Vector3d(0.13, 0.1, 1.0));
-  }
+  Grid(Height height, double noise_m)
+      : RegionGrid(height, noise_m, 11),
+        normals(OrganizedNormals(OrganizedNormalsOptions{}).compute(cloud, Eigen::Vector3d(0.13, 0.1, 1.0))) {}
 };
 
 int split(Grid& grid, const FoldSplitOptions& options = {}) {

@@ -4,8 +4,8 @@
 // even slope of a leaning face are left whole.
 
 #include <cmath>
-#include <random>
 
+#include "region_grid.hpp"
 #include <gtest/gtest.h>
 
 #include "binpick/vision/organized.hpp"
@@ -13,30 +13,12 @@
 namespace binpick::vision {
 namespace {
 
-constexpr int kWidth = 40, kHeight = 30;
-constexpr double kPitch = 0.0065;  // a ToF pixel at the bin
+using namespace testing;  // the grid's size and pitch
 
 /// One region over the whole grid with heights height(u, v) plus Gaussian noise (fixed seed).
-struct Grid {
-  OrganizedCloud cloud;
-  Regions regions;
-
+struct Grid : testing::RegionGrid {
   template <class Height>
-  Grid(Height height, double noise_m) {
-    cloud.width = kWidth;
-    cloud.height = kHeight;
-    std::mt19937 random(7);
-    std::normal_distribution<double> noise(0.0, noise_m);
-    regions.pixels.emplace_back();
-    for (int v = 0; v < kHeight; ++v) {
-      for (int u = 0; u < kWidth; ++u) {
-        cloud.points.emplace_back(static_cast<float>(u * kPitch), static_cast<float>(v * kPitch),
-                                  static_cast<float>(height(u, v) + noise(random)));
-        regions.pixels[0].push_back(cloud.index(u, v));
-      }
-    }
-    regions.id.assign(cloud.points.size(), 0);
-  }
+  Grid(Height height, double noise_m) : RegionGrid(height, noise_m, 7) {}
 };
 
 int split(Grid& grid, const StepSplitOptions& options = {}) {
