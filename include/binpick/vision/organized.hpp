@@ -5,6 +5,7 @@
 // fitted plane (an RGB pixel is ~0.5 mm, a ToF pixel ~6.5 mm at 1.2 m).
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -180,7 +181,7 @@ class SaturationFiller {
   /// `level_normal`: the bin floor's normal in the depth sensor's frame, when the bin is known.
   SaturationFiller(const SaturationFillOptions& options, const CameraIntrinsics& depth_intrinsics,
                    std::optional<Eigen::Vector3d> level_normal = std::nullopt)
-      : options_(options), intrinsics_(depth_intrinsics), level_(level_normal) {}
+      : options_(options), intrinsics_(depth_intrinsics), level_(std::move(level_normal)) {}
   /// Fills CV_32FC1 metres (depth along the optical axis) in place from CV_16UC1 amplitude;
   /// returns how many pixels were filled (0 without an amplitude image of the same size).
   int fill(cv::Mat& depth_m, const cv::Mat& amplitude) const;
