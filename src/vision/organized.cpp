@@ -678,6 +678,8 @@ int StepSplitter::split(const OrganizedCloud& cloud, Regions& regions) const {
   std::vector<Bin> histogram;
   // Every region pixel's height, once: the histogram and the upper part's search both read it.
   std::vector<double> height(cloud.size(), 0.0);
+  // Per grid pixel, whether the upper part's search met it; reset over each region searched.
+  std::vector<std::uint8_t> visited(cloud.size(), 0);
   for (std::size_t r = 0; r < count; ++r) {
     for (const int i : regions.pixels[r]) {
       height[static_cast<std::size_t>(i)] = up_.dot(cloud.points[static_cast<std::size_t>(i)].cast<double>());
@@ -734,12 +736,12 @@ int StepSplitter::split(const OrganizedCloud& cloud, Regions& regions) const {
              height[static_cast<std::size_t>(i)] > threshold;
     };
     std::vector<int> best_part;
-    std::vector<std::uint8_t> visited(cloud.size(), 0);
     for (const int seed : pixels) {
       if (visited[static_cast<std::size_t>(seed)] || !upper(seed)) continue;
       detail::grow_component(cloud, seed, upper, visited, component);
       if (component.size() > best_part.size()) best_part.swap(component);
     }
+    for (const int i : pixels) visited[static_cast<std::size_t>(i)] = 0;  // only its pixels were met
     if (static_cast<int>(best_part.size()) < options_.min_part_px ||
         static_cast<int>(pixels.size() - best_part.size()) < options_.min_part_px) {
       continue;
