@@ -75,7 +75,10 @@ FrameEvaluation evaluate_frame(const std::vector<BoxCandidate>& detections, cons
       match.axis_defined = face.length > face.width * 1.05;
       match.axis_error_deg = axis_angle_deg(face.T_base_face.linear().col(0), d.T_base_face.linear().col(0), n_true,
                                             match.axis_defined ? 180.0 : 90.0);
-      if (match.pickable && !taken[k]) {
+      match.size_error = std::max(std::abs(d.face_length_m - face.length) / face.length,
+                                  std::abs(d.face_width_m - face.width) / face.width);
+      match.size_ok = match.size_error <= options.max_size_error;
+      if (match.pickable && match.size_ok && !taken[k]) {
         taken[k] = true;
         ++out.true_positives;
       } else {

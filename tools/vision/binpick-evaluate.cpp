@@ -56,8 +56,12 @@ void print_frame(const std::string& name, const vision::FrameEvaluation& evaluat
   for (std::size_t k = 0; k < evaluation.matches.size() && k < candidates.size(); ++k) {
     const vision::FaceMatch& match = evaluation.matches[k];
     const Eigen::Vector3d at_mm = 1000.0 * candidates[k].T_base_face.translation();
-    // A match that is not a true positive is a second detection of the box or a box not pickable.
-    const char* verdict = match.box_id < 0 ? "no box" : (match.pickable ? "found" : "dup/unpickable");
+    // A match that is not a true positive is of the wrong size, a second detection of the box or a box
+    // not pickable.
+    const char* verdict = match.box_id < 0 ? "no box"
+                          : !match.size_ok ? "wrong size"
+                          : match.pickable ? "found"
+                                           : "dup/unpickable";
     std::printf(
         "  rank %2d  box %3d %-14s centre %6.2f mm  normal %5.2f deg  axis %5.2f deg  at %.0f %.0f %.0f mm"
         "  face %.0f x %.0f mm\n",

@@ -15,11 +15,16 @@ namespace binpick::vision {
 
 struct EvaluationOptions {
   double match_distance_m = 0.04;  ///< a detection matches the truth face whose centre is nearest, within this
+  double max_size_error = 0.25;    ///< and finds it only with its long and short side within this share of true
 
   template <class Visitor>
   void describe(Visitor& v) {
     v.field("match_distance_m", match_distance_m, "Largest centre distance for a detection to match a face (m).",
             schema::range(0.001, 1.0));
+    v.field("max_size_error", max_size_error,
+            "A matched detection finds the face only when its length and width are each within this share of the "
+            "face's: two boxes of one height found as one face, centred on the middle one of three, do not count.",
+            schema::range(0.0, 10.0));
   }
 };
 
@@ -32,6 +37,8 @@ struct FaceMatch {
   double normal_error_deg = 0.0;
   double axis_error_deg = 0.0;  ///< long side, modulo 180 deg (90 deg for square faces)
   bool axis_defined = true;     ///< false for square faces, where the long side is arbitrary
+  double size_error = 0.0;      ///< the larger of its length's and width's error, as a share of the true ones
+  bool size_ok = true;          ///< size_error within max_size_error
 };
 
 /// One frame's evaluation; the counts add up over frames.
