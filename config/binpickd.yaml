@@ -683,6 +683,13 @@ perception:
     # A face with more than this share of its outline against a higher surface may be partly hidden
     # or have a box on it: offered only when no other face is (1 = off). [0 to 1]
     max_higher_border: 0.25
+    # A face whose top may go on under higher surfaces on the sensor's side of it (as far as their
+    # height times the ray's slope: the band they hide if the face reaches to them) by more than
+    # this share of itself is likely less than the 90 % of a top that counts as visible: offered
+    # only when no other face is (1 = off). Free tops beside taller boxes measured up to 0.18 (a gap
+    # between them is counted as hidden); visible parts of boxes beside or under taller ones
+    # 0.25-0.34. [0 to 1]
+    max_hidden_share: 0.22
     # A face tilted at least level_first_deg that rises towards a lower face and has points above
     # that face's plane within this distance of its outline leans on its box: the lower face is
     # covered. The lower face's outline stops where the leaning box hides it, short of the box's

@@ -282,16 +282,21 @@ std::optional<std::size_t> EdgeFitter::depth_pixel(const OrganizedCloud& cloud, 
   return index;
 }
 
-double EdgeFitter::higher_border(const Face& face, const OrganizedCloud& cloud) const {
+void EdgeFitter::read_border(Face& face, const OrganizedCloud& cloud) const {
   const Eigen::Matrix3d axes = face.T_base_face.linear();
   const Eigen::Vector3d centre = face.T_base_face.translation();
+  const Eigen::Vector3d up = axes.col(2);
+  const Eigen::Vector3d sensor = calibration_.T_base_depth.translation();
   const double half_l = face.length_m / 2.0 + options_.border_offset_m;
   const double half_w = face.width_m / 2.0 + options_.border_offset_m;
   constexpr double kSpacing = 0.005;
   int seen = 0, higher = 0;
+  double hidden_m2 = 0.0;
   std::optional<Transform> bin_from_base;
   if (calibration_.bin) bin_from_base = calibration_.bin->T_base_bin.inverse();
-  const auto sample = [&](double u, double v) {
+  // (u, v) on the face's axes, just outside the side whose outward direction is `outward`; `step` is the
+  // length of outline the sample stands for.
+  const auto sample = [&](double u, double v, const Eigen::Vector3d& outward, double step) {
     const Eigen::Vector3d p = centre + axes.col(0) * u + axes.col(1) * v;
     if (bin_from_base) {
       // Beyond the inner walls is the wall itself: higher, but nothing that hides the face.
@@ -303,38 +308,46 @@ double EdgeFitter::higher_border(const Face& face, const OrganizedCloud& cloud) 
     }
     const std::optional<std::size_t> index = depth_pixel(cloud, p);
     if (!index) return;
-    const double rise = axes.col(2).dot(cloud.points[*index].cast<double>() - centre);
-    if (rise > options_.border_height_m) {
-      // Higher, and over the sample, or only in front of it from the camera: a tall box beside the
-      // face hides its surroundings in perspective without lying over them, and what it hides lies
-      // rise x the ray's slope beyond its edge. The higher surface must reach to within
-      // border_reach_m of the point above the sample.
-      const Eigen::Vector3d lifted = p + axes.col(2) * rise;
-      Eigen::Vector3d towards_hit = cloud.points[*index].cast<double>() - lifted;
-      towards_hit -= axes.col(2) * axes.col(2).dot(towards_hit);
-      if (towards_hit.norm() > options_.border_reach_m) {
-        const std::optional<std::size_t> above =
-            depth_pixel(cloud, lifted + towards_hit.normalized() * options_.border_reach_m);
-        if (!above) return;
-        if (axes.col(2).dot(cloud.points[*above].cast<double>() - centre) <= rise - options_.border_height_m) return;
-      }
-      ++higher;
+    const double rise = up.dot(cloud.points[*index].cast<double>() - centre);
+    if (rise <= options_.border_height_m) {
+      ++seen;
+      return;
     }
+    // The edge of the higher surface that ends the sensor's view of the face lies rise x the ray's slope
+    // from the face's edge; when that is outwards, the face may go on under the higher surface that far.
+    const Eigen::Vector3d edge = p - outward * options_.border_offset_m;
+    const Eigen::Vector3d to_sensor = sensor - edge;
+    if (up.dot(to_sensor) > 0.0) hidden_m2 += std::max(0.0, rise * outward.dot(to_sensor) / up.dot(to_sensor)) * step;
+    // Higher, and over the sample, or only in front of it from the camera: a tall box beside the
+    // face hides its surroundings in perspective without lying over them, and what it hides lies
+    // rise x the ray's slope beyond its edge. The higher surface must reach to within
+    // border_reach_m of the point above the sample; a sample it only hides is left out of the share.
+    const Eigen::Vector3d lifted = p + up * rise;
+    Eigen::Vector3d towards_hit = cloud.points[*index].cast<double>() - lifted;
+    towards_hit -= up * up.dot(towards_hit);
+    if (towards_hit.norm() > options_.border_reach_m) {
+      const std::optional<std::size_t> above =
+          depth_pixel(cloud, lifted + towards_hit.normalized() * options_.border_reach_m);
+      if (!above || up.dot(cloud.points[*above].cast<double>() - centre) <= rise - options_.border_height_m) return;
+    }
+    ++higher;
     ++seen;
   };
   const int along_l = std::max(2, static_cast<int>(2.0 * half_l / kSpacing));
   const int along_w = std::max(2, static_cast<int>(2.0 * half_w / kSpacing));
   for (int k = 0; k <= along_l; ++k) {
     const double u = -half_l + 2.0 * half_l * k / along_l;
-    sample(u, half_w);
-    sample(u, -half_w);
+    sample(u, half_w, axes.col(1), 2.0 * half_l / (along_l + 1));
+    sample(u, -half_w, -axes.col(1), 2.0 * half_l / (along_l + 1));
   }
   for (int k = 0; k <= along_w; ++k) {
     const double v = -half_w + 2.0 * half_w * k / along_w;
-    sample(half_l, v);
-    sample(-half_l, v);
+    sample(half_l, v, axes.col(0), 2.0 * half_w / (along_w + 1));
+    sample(-half_l, v, -axes.col(0), 2.0 * half_w / (along_w + 1));
   }
-  return seen > 0 ? static_cast<double>(higher) / seen : 0.0;
+  face.higher_border = seen > 0 ? static_cast<double>(higher) / seen : 0.0;
+  const double area = face.length_m * face.width_m;
+  face.hidden_share = area + hidden_m2 > 0.0 ? hidden_m2 / (area + hidden_m2) : 0.0;
 }
 
 double EdgeFitter::visible_side_band(const Eigen::Vector3d& edge_point, const Eigen::Vector3d& normal,

@@ -162,7 +162,7 @@ class Pipeline::Impl {
       Face& face = trace.faces[static_cast<std::size_t>(f)];
       if (!is_box_face_candidate(face)) return;
       fitted[static_cast<std::size_t>(f)] = edges.fit(face, raw, amplitude, bgr);
-      face.higher_border = edges.higher_border(face, trace.cloud);
+      edges.read_border(face, trace.cloud);
     });
     int snapped = 0, floor_parallel = 0;
     for (const EdgeFitReport& report : fitted) {

@@ -193,8 +193,13 @@ RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
         if (std::isnan(below) || z > below) below = z;
       }
     }
-    const bool hidden = face.higher_border > options_.max_higher_border;
-    if (hidden) reject("bordered_by_higher");
+    const bool hidden =
+        face.higher_border > options_.max_higher_border || face.hidden_share > options_.max_hidden_share;
+    if (face.higher_border > options_.max_higher_border) {
+      reject("bordered_by_higher");
+    } else if (hidden) {
+      reject("partly_hidden");
+    }
     BoxCandidate candidate;
     candidate.T_base_face = face.T_base_face;
     candidate.face_length_m = face.length_m;

@@ -315,13 +315,16 @@ TEST(EdgeFit, HigherSurfacesAroundAFaceAreMeasured) {
        flat_box(3, 0.2, -0.08, 0.0, {0.16, 0.10, 0.04}), flat_box(4, -0.2, -0.149, 0.0, {0.16, 0.10, 0.04})});
   const OrganizedCloud cloud = cloud_of(scene);
   const EdgeFitter fitter({}, scene.calibration);
-  const Face against_tall = rough_face(scene.boxes[0], {0.0, 0.0}, 0.0, 0.0);
-  const Face alone = rough_face(scene.boxes[2], {0.0, 0.0}, 0.0, 0.0);
-  EXPECT_GT(fitter.higher_border(against_tall, cloud), 0.2);
-  EXPECT_LT(fitter.higher_border(alone, cloud), 0.05);
+  Face against_tall = rough_face(scene.boxes[0], {0.0, 0.0}, 0.0, 0.0);
+  Face alone = rough_face(scene.boxes[2], {0.0, 0.0}, 0.0, 0.0);
+  fitter.read_border(against_tall, cloud);
+  fitter.read_border(alone, cloud);
+  EXPECT_GT(against_tall.higher_border, 0.2);
+  EXPECT_LT(alone.higher_border, 0.05);
   // Against the bin wall (y = -0.2): the wall is higher but hides nothing.
-  const Face at_wall = rough_face(scene.boxes[3], {0.0, 0.0}, 0.0, 0.0);
-  EXPECT_LT(fitter.higher_border(at_wall, cloud), 0.05);
+  Face at_wall = rough_face(scene.boxes[3], {0.0, 0.0}, 0.0, 0.0);
+  fitter.read_border(at_wall, cloud);
+  EXPECT_LT(at_wall.higher_border, 0.05);
 }
 
 TEST(EdgeFit, ATallBoxBesideAFaceHidesItsSurroundingsOnlyInPerspective) {
@@ -330,12 +333,30 @@ TEST(EdgeFit, ATallBoxBesideAFaceHidesItsSurroundingsOnlyInPerspective) {
   const Scene scene = render_scene("low behind tall", {flat_box(1, 0.24, 0.0, 0.0, {0.10, 0.16, 0.04}),
                                                        flat_box(2, 0.10, 0.0, 0.0, {0.10, 0.16, 0.25})});
   const OrganizedCloud cloud = cloud_of(scene);
-  const Face behind_tall = rough_face(scene.boxes[0], {0.0, 0.0}, 0.0, 0.0);
-  EXPECT_LT(EdgeFitter({}, scene.calibration).higher_border(behind_tall, cloud), 0.05);
+  Face behind_tall = rough_face(scene.boxes[0], {0.0, 0.0}, 0.0, 0.0);
+  EdgeFitter({}, scene.calibration).read_border(behind_tall, cloud);
+  EXPECT_LT(behind_tall.higher_border, 0.05);
   EdgeFitOptions every_higher_point;
   every_higher_point.border_reach_m = 0.5;
-  EXPECT_GT(EdgeFitter(every_higher_point, scene.calibration).higher_border(behind_tall, cloud),
-            RankingOptions{}.max_higher_border);
+  EdgeFitter(every_higher_point, scene.calibration).read_border(behind_tall, cloud);
+  EXPECT_GT(behind_tall.higher_border, RankingOptions{}.max_higher_border);
+}
+
+TEST(EdgeFit, AHigherBoxOnTheSensorsSideMayHideTheFacesTop) {
+  // The sensor is above the bin's centre. A 30 cm box against the inner side of a low box hides a band of
+  // its top (rise x the ray's slope, ~35 mm); against its outer side it shows its own wall instead.
+  const Eigen::Vector3d low{0.10, 0.16, 0.04};
+  const Eigen::Vector3d tall{0.10, 0.16, 0.30};
+  const EdgeFitOptions options;
+  const auto hidden_share = [&](const char* name, double low_x, double tall_x) {
+    const Scene scene = render_scene(name, {flat_box(1, low_x, 0.0, 0.0, low), flat_box(2, tall_x, 0.0, 0.0, tall)});
+    Face face = rough_face(scene.boxes[0], {0.0, 0.0}, 0.0, 0.0);
+    EdgeFitter(options, scene.calibration).read_border(face, cloud_of(scene));
+    return face.hidden_share;
+  };
+  EXPECT_GT(hidden_share("tall inside", 0.20, 0.10), RankingOptions{}.max_hidden_share);
+  EXPECT_LT(hidden_share("tall outside", 0.10, 0.20), 0.02);
+  EXPECT_LT(hidden_share("tall far away", -0.15, 0.15), 0.02);
 }
 
 TEST(EdgeFit, OptionsAreChecked) {

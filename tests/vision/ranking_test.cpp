@@ -152,6 +152,28 @@ TEST(PickRanker, AFaceCarryingSomethingNoFaceWasFoundForIsCovered) {
   EXPECT_EQ(ranker.rank({clear}).candidates.size(), 1u);
 }
 
+TEST(PickRanker, FacesThatMayBeHiddenAreOfferedOnlyWhenNothingElseIs) {
+  Face bordered = face(-0.15, 0.0, 0.05, 0.12, 0.08);
+  bordered.higher_border = 0.30;  // a box may rest on it
+  Face partly_hidden = face(0.0, 0.0, 0.05, 0.12, 0.08);
+  partly_hidden.hidden_share = 0.30;  // a taller box on the sensor's side may hide a third of it
+  Face clear = face(0.15, 0.0, 0.02, 0.12, 0.08);
+  clear.higher_border = 0.20;
+  clear.hidden_share = 0.15;
+  const PickRanker ranker(RankingOptions{}, bin());
+  const RankingSummary s = ranker.rank({bordered, partly_hidden, clear});
+  ASSERT_EQ(s.candidates.size(), 1u);  // the lowest, but the only one surely whole
+  EXPECT_NEAR(s.candidates[0].T_base_face.translation().x(), 0.15, 1e-9);
+  EXPECT_EQ(s.rejected.at("bordered_by_higher"), 1);
+  EXPECT_EQ(s.rejected.at("partly_hidden"), 1);
+  EXPECT_EQ(s.verdicts, (std::vector<std::string>{"bordered_by_higher", "partly_hidden", "offered"}));
+  // Alone, they are offered: the bin must still be emptied when they are whole after all.
+  EXPECT_EQ(ranker.rank({bordered, partly_hidden}).candidates.size(), 2u);
+  RankingOptions off;
+  off.max_hidden_share = 1.0;
+  EXPECT_EQ(PickRanker(off, bin()).rank({partly_hidden, clear}).candidates.size(), 2u);
+}
+
 TEST(PickRanker, AGlossyFaceWithoutDepthAtItsCentreIsNotARing) {
   Face glossy = face(0.0, 0.0, 0.25, 0.2, 0.2);
   std::erase_if(glossy.support, [](const Eigen::Vector3f& p) { return p.head<2>().norm() < 0.06f; });

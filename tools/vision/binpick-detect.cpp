@@ -82,9 +82,9 @@ void print_faces(std::ostream& out, const std::string& frame, const vision::Pipe
         << std::lround(c.z()) << "] mm, " << std::lround(face.length_m * 1000.0) << " x "
         << std::lround(face.width_m * 1000.0) << " mm, tilt " << std::lround(tilt) << " deg, "
         << (face.fold_deg > 0.0 ? "fold " + std::to_string(std::lround(face.fold_deg)) + " deg, " : "")
-        << face.support.size() << " points, higher border " << std::lround(face.higher_border * 100.0) << " %, "
-        << (face.rgb_outline ? "RGB" : "depth") << " outline: " << (k < trace.verdicts.size() ? trace.verdicts[k] : "?")
-        << '\n';
+        << face.support.size() << " points, higher border " << std::lround(face.higher_border * 100.0) << " %, hidden "
+        << std::lround(face.hidden_share * 100.0) << " %, " << (face.rgb_outline ? "RGB" : "depth")
+        << " outline: " << (k < trace.verdicts.size() ? trace.verdicts[k] : "?") << '\n';
   }
 }
 

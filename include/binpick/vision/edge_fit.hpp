@@ -166,8 +166,8 @@ class EdgeFitter {
   /// The angle (rad, in [-pi/4, pi/4)) from the face's x axis to the dominant direction of the image's
   /// edges over the face and search_m around it, on the face's plane; nullopt without a clear one.
   std::optional<double> image_edge_direction(const Face& face, const cv::Mat& bgr) const;
-  /// Share of the face's outline against surfaces higher than it (read in `cloud` just outside).
-  double higher_border(const Face& face, const OrganizedCloud& cloud) const;
+  /// What lies just outside the face's outline in `cloud`: sets `face.higher_border` and `face.hidden_share`.
+  void read_border(Face& face, const OrganizedCloud& cloud) const;
 
  private:
   /// One fit of the rectangle as it stands.

@@ -32,6 +32,7 @@ struct RankingOptions {
   double min_cup_support = 0.5;        ///< share of the face's point density that must lie under the cup
   int min_box_points = 30;             ///< fewer depth points make noise or a wall edge, not a box
   double max_higher_border = 0.25;     ///< a face with more of its outline against higher surfaces may be hidden
+  double max_hidden_share = 0.22;      ///< a face higher neighbours may hide more of is likely a part of a box
   double lean_reach_m = 0.025;         ///< a leaning face rising to within this of a face's outline leans on it
   double max_fold_deg = 20.0;          ///< a face whose parts' planes differ more is two faces (a box's ridge)
   double max_raised_share = 0.08;      ///< a face with more of its points well above it carries something
@@ -85,6 +86,13 @@ struct RankingOptions {
     v.field("max_higher_border", max_higher_border,
             "A face with more than this share of its outline against a higher surface may be partly hidden or have "
             "a box on it: offered only when no other face is (1 = off).",
+            schema::range(0.0, 1.0));
+    v.field("max_hidden_share", max_hidden_share,
+            "A face whose top may go on under higher surfaces on the sensor's side of it (as far as their height "
+            "times the ray's slope: the band they hide if the face reaches to them) by more than this share of "
+            "itself is likely less than the 90 % of a top that counts as visible: offered only when no other "
+            "face is (1 = off). Free tops beside taller boxes measured up to 0.18 (a gap between them is "
+            "counted as hidden); visible parts of boxes beside or under taller ones 0.25-0.34.",
             schema::range(0.0, 1.0));
     v.field("lean_reach_m", lean_reach_m,
             "A face tilted at least level_first_deg that rises towards a lower face and has points above that "
