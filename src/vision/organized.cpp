@@ -937,10 +937,13 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
   const int steps = static_cast<int>(along / kStep);
   const int offset = std::max(1, static_cast<int>(std::lround(options_.valley_offset_m / kStep)));
   // B, G, R of each sample, channel by channel; a negative grey marks a sample off the image.
+  // `mid_greys` lie half a step after each sample: a dark seam one RGB pixel (0.5 mm) wide falls
+  // between millimetre samples, and the nearest of them reads little of it.
   const auto samples = static_cast<std::size_t>(steps * kLines);
   std::array<std::vector<float>, 3> channels{std::vector<float>(samples, 0.0f), std::vector<float>(samples, 0.0f),
                                              std::vector<float>(samples, 0.0f)};
   std::vector<float> greys(samples, -1.0f);
+  std::vector<float> mid_greys(samples, -1.0f);
   // The sample lines run over the middle 80 % of the face, `across` its extent.
   const auto line_offset = [&](int line) { return (-0.4 + 0.8 * line / (kLines - 1)) * across; };
   // Each line is projected every kKnot samples and taken as straight in between: over 8 mm the
@@ -955,14 +958,21 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
       const int k1 = std::min(k0 + kKnot, steps - 1);
       Eigen::Vector2d uv0, uv1;
       if (!pixel(k0, uv0) || !pixel(k1, uv1)) continue;
-      for (int k = k0; k <= k1; ++k) {
-        const double f = k1 > k0 ? static_cast<double>(k - k0) / (k1 - k0) : 0.0;
+      const auto read = [&](int k, double between) -> std::optional<std::array<float, 3>> {
+        const double f = k1 > k0 ? (k + between - k0) / (k1 - k0) : 0.0;
         const Eigen::Vector2d uv = uv0 + (uv1 - uv0) * f;
         std::array<float, 3> colour;
-        if (!detail::colour_at(bgr, cv::Point2d(uv.x(), uv.y()), colour)) continue;
+        if (!detail::colour_at(bgr, cv::Point2d(uv.x(), uv.y()), colour)) return std::nullopt;
+        return colour;
+      };
+      for (int k = k0; k <= k1; ++k) {
         const auto i = static_cast<std::size_t>(line * steps + k);
-        for (std::size_t ch = 0; ch < 3; ++ch) channels[ch][i] = colour[ch];
-        greys[i] = (colour[0] + colour[1] + colour[2]) / 3.0f;
+        if (const auto colour = read(k, 0.0)) {
+          for (std::size_t ch = 0; ch < 3; ++ch) channels[ch][i] = (*colour)[ch];
+          greys[i] = ((*colour)[0] + (*colour)[1] + (*colour)[2]) / 3.0f;
+        }
+        if (k + 1 >= steps) continue;
+        if (const auto colour = read(k, 0.5)) mid_greys[i] = ((*colour)[0] + (*colour)[1] + (*colour)[2]) / 3.0f;
       }
     }
   }
@@ -1018,8 +1028,8 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
     return on(i - side_cells) && on(i + side_cells);
   };
   // The valley at each sample of each line, once for all slopes: how much darker than the
-  // darker side the darkest of the three centre samples is (so a seam between samples is not
-  // missed). Where it is shallower, how far the centre samples differ from both sides in the
+  // darker side the darkest of the centre samples (three, and the two between them) is, so that a
+  // seam between samples is not missed. Where it is shallower, how far the centre samples differ from both sides in the
   // channel where they differ most, darker or brighter than both, scaled to the grey threshold:
   // the gap between two boxes pressed together can show the floor, as bright as the boxes but of
   // another hue; the edge of a tape or a print, one side's colour running on, differs from one
@@ -1057,8 +1067,9 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
       }
     }
     const float* row = &greys[first_sample];
+    const float* mid_row = &mid_greys[first_sample];
     for (int at = offset; at + offset < steps; ++at) {
-      const float centre = std::min({row[at - 1], row[at], row[at + 1]});
+      const float centre = std::min({row[at - 1], row[at], row[at + 1], mid_row[at - 1], mid_row[at]});
       const float left = row[at - offset];
       const float right = row[at + offset];
       if (centre < 0.0f || left < 0.0f || right < 0.0f) continue;

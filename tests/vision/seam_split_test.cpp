@@ -93,6 +93,35 @@ TEST(SeamSplit, LeavesASingleBoxWhole) {
   EXPECT_EQ(SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
 }
 
+TEST(SeamSplit, ASeamOneImagePixelWideIsSeenBetweenTheSamples) {
+  // Boxes pressed together leave a crack narrower than the 0.5 mm an image pixel spans at the bin: a
+  // line one pixel wide, 40 grey levels dark, across the face 20 mm off its centre. Samples every
+  // millimetre read it only where one falls within about half a pixel of it.
+  Scene scene = one_box();
+  const Face face = whole_top(scene, 0.0);
+  const Transform T_rgb_base = rgb_from_base(scene.calibration);
+  const Eigen::Vector3d x = face.T_base_face.linear().col(0);
+  const Eigen::Vector3d y = face.T_base_face.linear().col(1);
+  Eigen::Vector2d from, to;
+  ASSERT_TRUE(project_to_rgb(scene.calibration.rgb, T_rgb_base,
+                             face.T_base_face.translation() + x * 0.02 - y * (0.5 * face.width_m), from));
+  ASSERT_TRUE(project_to_rgb(scene.calibration.rgb, T_rgb_base,
+                             face.T_base_face.translation() + x * 0.02 + y * (0.5 * face.width_m), to));
+  cv::Mat& image = scene.frames.rgb.bgr;
+  cv::LineIterator crack(image,
+                         cv::Point(static_cast<int>(std::lround(from.x())), static_cast<int>(std::lround(from.y()))),
+                         cv::Point(static_cast<int>(std::lround(to.x())), static_cast<int>(std::lround(to.y()))), 8);
+  for (int k = 0; k < crack.count; ++k, ++crack) {
+    cv::Vec3b& pixel = image.at<cv::Vec3b>(crack.pos());
+    for (int c = 0; c < 3; ++c) pixel[c] = cv::saturate_cast<std::uint8_t>(pixel[c] - 40);
+  }
+  const std::vector<Face> parts = SeamSplitter({}, scene.calibration).split(face, image);
+  ASSERT_EQ(parts.size(), 2U);
+  // 145 and 105 mm of the 250 mm side, each 150 mm wide.
+  EXPECT_NEAR(std::min(parts[0].width_m, parts[1].width_m), 0.105, 0.002);
+  EXPECT_NEAR(std::max(parts[0].width_m, parts[1].width_m), 0.145, 0.002);
+}
+
 }  // namespace
 }  // namespace binpick::vision
 
