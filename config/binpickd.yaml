@@ -346,6 +346,11 @@ perception:
       min_region_px: 12
       # Never join pixels that the RGB segmentation puts on different faces (splits adjacent boxes).
       respect_segments: true
+      # The limits above (and normals.max_depth_jump_m) are set for frames of this depth noise (m,
+      # as the smoothing measures it: ~13.7 mm for single frames at 1 % at 1 m); a noisier frame
+      # widens them by the square root of the ratio, at most 2x (a 1.5 % sensor: 1.16x). Without it,
+      # small tops of a noisier sensor break up into fragments. 0 = fixed. [0 to 0.1]
+      noise_reference_m: 0.014
     # Fragments of one face joined by their RGB segment.
     segment_merge:
       # Join regions that lie on the same RGB segment and the same plane.

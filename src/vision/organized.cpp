@@ -121,10 +121,8 @@ int BinCrop::exclude_walls(const OrganizedCloud& cloud, std::vector<Eigen::Vecto
   return excluded;
 }
 
-double DepthSmoother::sigma_depth_for(const cv::Mat& depth_m) const {
-  if (options_.noise_factor <= 0.0) return options_.sigma_depth_m;
-  const double noise = estimate_depth_noise_m(depth_m);
-  if (noise <= 0.0) return options_.sigma_depth_m;
+double DepthSmoother::sigma_depth_for_noise(double noise) const {
+  if (options_.noise_factor <= 0.0 || noise <= 0.0) return options_.sigma_depth_m;
   return std::clamp(options_.noise_factor * noise, 0.003, options_.sigma_depth_m);
 }
 
@@ -394,12 +392,12 @@ int HoleFiller::fill(cv::Mat& depth_m) const {
   return filled;
 }
 
-std::vector<Eigen::Vector3f> OrganizedNormals::compute(const OrganizedCloud& cloud,
-                                                       const Eigen::Vector3d& viewpoint) const {
+std::vector<Eigen::Vector3f> OrganizedNormals::compute(const OrganizedCloud& cloud, const Eigen::Vector3d& viewpoint,
+                                                       double noise_scale) const {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   std::vector<Eigen::Vector3f> raw(cloud.size(), Eigen::Vector3f(nan, nan, nan));
   const Eigen::Vector3f eye = viewpoint.cast<float>();
-  const auto jump = static_cast<float>(options_.max_depth_jump_m);
+  const auto jump = static_cast<float>(options_.max_depth_jump_m * noise_scale);
   const int s = options_.step_px;
   std::vector<float> range(cloud.size(), 0.0f);
   detail::for_each_index(cloud.height, [&](int v) {
@@ -466,11 +464,19 @@ std::vector<Eigen::Vector3f> OrganizedNormals::compute(const OrganizedCloud& clo
   return smoothed;
 }
 
-Regions RegionGrower::grow(const OrganizedCloud& cloud, const std::vector<Eigen::Vector3f>& normals) const {
+double growth_noise_scale(const RegionGrowingOptions& options, double noise_m) {
+  if (options.noise_reference_m <= 0.0 || noise_m <= options.noise_reference_m) return 1.0;
+  constexpr double kMostScale = 2.0;
+  return std::min(kMostScale, std::sqrt(noise_m / options.noise_reference_m));
+}
+
+Regions RegionGrower::grow(const OrganizedCloud& cloud, const std::vector<Eigen::Vector3f>& normals,
+                           double noise_scale) const {
   Regions regions;
   regions.id.assign(cloud.size(), -1);
-  const auto cos_max = static_cast<float>(std::cos(options_.max_angle_deg * kDegToRad));
-  const auto max_distance = static_cast<float>(options_.max_plane_distance_m);
+  const auto cos_max = static_cast<float>(std::cos(std::min(89.0, options_.max_angle_deg * noise_scale) * kDegToRad));
+  const auto max_distance = static_cast<float>(options_.max_plane_distance_m * noise_scale);
+  const double max_region_distance = options_.max_region_distance_m * noise_scale;
   std::vector<int> queue;
   queue.reserve(cloud.size());
   std::vector<std::vector<int>> found;
@@ -503,10 +509,9 @@ Regions RegionGrower::grow(const OrganizedCloud& cloud, const std::vector<Eigen:
         if (regions.id[jj] >= 0 || !finite(normals[jj])) continue;
         if (normals[ii].dot(normals[jj]) < cos_max) continue;
         if (std::abs(normals[ii].dot(cloud.points[jj] - cloud.points[ii])) > max_distance) continue;
-        if (options_.max_region_distance_m > 0.0) {
+        if (max_region_distance > 0.0) {
           const Eigen::Vector3d mean = point_sum / static_cast<double>(queue.size());
-          if (std::abs(normal_sum.normalized().dot(cloud.points[jj].cast<double>() - mean)) >
-              options_.max_region_distance_m) {
+          if (std::abs(normal_sum.normalized().dot(cloud.points[jj].cast<double>() - mean)) > max_region_distance) {
             continue;
           }
         }

@@ -73,7 +73,10 @@ class Pipeline::Impl {
     result.counts["saturated_filled"] = saturation_filler.fill(measured, amplitude);
     // The frame's noise is read before the crop: the flat floor around the bin shows it best (the
     // bin holds more edges), and the smoothing's noise_factor is set for the whole frame's.
-    const double sigma_depth_m = smoother.sigma_depth_for(measured);
+    const double noise_m = estimate_depth_noise_m(measured);
+    const double sigma_depth_m = smoother.sigma_depth_for_noise(noise_m);
+    // A sensor noisier than the growth was set for breaks small tops into fragments.
+    const double noise_scale = growth_noise_scale(options.fast.region_growing, noise_m);
     result.counts["outside_bin"] = crop.apply(measured);
     // Smoothing and hole filling only inside the crop: outside it nothing is left to smooth.
     const cv::Rect& roi = crop.roi();
@@ -90,10 +93,10 @@ class Pipeline::Impl {
     // what lies beyond it.
     const OrganizedCloud raw = fusion.fuse(measured, cv::Mat(), cv::Mat());
     clock.lap("fusion");
-    std::vector<Eigen::Vector3f> normal_grid = normals.compute(trace.cloud, viewpoint);
+    std::vector<Eigen::Vector3f> normal_grid = normals.compute(trace.cloud, viewpoint, noise_scale);
     result.counts["wall_points"] = crop.exclude_walls(trace.cloud, normal_grid);
     clock.lap("normals");
-    Regions regions = grower.grow(trace.cloud, normal_grid);
+    Regions regions = grower.grow(trace.cloud, normal_grid, noise_scale);
     result.counts["regions"] = static_cast<int>(regions.pixels.size());
     clock.lap("region_growing");
     std::vector<Plane> planes;

@@ -25,6 +25,7 @@ binpick_add_gtest(detection_tools_test SOURCES detection_tools_test.cpp
 add_dependencies(detection_tools_test binpick-sim binpick-detect binpick-evaluate binpick-multipath)
 binpick_add_gtest(ranking_test SOURCES ranking_test.cpp DEPS binpick_vision nlohmann_json::nlohmann_json LABELS unit)
 binpick_add_gtest(evaluation_test SOURCES evaluation_test.cpp DEPS binpick_vision LABELS unit)
+binpick_add_gtest(region_growing_test SOURCES region_growing_test.cpp DEPS binpick_vision LABELS unit)
 
 # --- rgb: RGB segmentation ---
 binpick_add_gtest(segmentation_paper_test SOURCES segmentation_paper_test.cpp DEPS binpick_segmentation opencv_imgproc LABELS unit)

@@ -102,7 +102,11 @@ class DepthSmoother {
   /// The same with the depth sigma given, for a part of a frame whose sigma the whole frame gave.
   cv::Mat smooth(const cv::Mat& depth_m, double sigma_depth_m) const;
   /// The depth sigma smooth() uses on this frame.
-  double sigma_depth_for(const cv::Mat& depth_m) const;
+  double sigma_depth_for(const cv::Mat& depth_m) const {
+    return sigma_depth_for_noise(estimate_depth_noise_m(depth_m));
+  }
+  /// The same for a frame whose noise (estimate_depth_noise_m) is known.
+  double sigma_depth_for_noise(double noise_m) const;
 
  private:
   DepthSmoothingOptions options_;
@@ -238,8 +242,10 @@ struct OrganizedNormalsOptions {
 class OrganizedNormals {
  public:
   explicit OrganizedNormals(const OrganizedNormalsOptions& options) : options_(options) {}
-  /// Unit normals in the base frame turned towards `viewpoint`; NaN where undefined.
-  std::vector<Eigen::Vector3f> compute(const OrganizedCloud& cloud, const Eigen::Vector3d& viewpoint) const;
+  /// Unit normals in the base frame turned towards `viewpoint`; NaN where undefined. `noise_scale`
+  /// (>= 1, growth_noise_scale) widens the depth jump for frames noisier than the options were set for.
+  std::vector<Eigen::Vector3f> compute(const OrganizedCloud& cloud, const Eigen::Vector3d& viewpoint,
+                                       double noise_scale = 1.0) const;
 
  private:
   OrganizedNormalsOptions options_;
@@ -252,6 +258,7 @@ struct RegionGrowingOptions {
   double max_region_distance_m = 0.008;  ///< and this close to the region's mean plane (0: off)
   int min_region_px = 12;                ///< smaller regions are dropped
   bool respect_segments = true;          ///< never join pixels of two different RGB segments
+  double noise_reference_m = 0.014;      ///< noisier frames widen the limits above by sqrt(noise / this) (0: fixed)
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -266,8 +273,17 @@ struct RegionGrowingOptions {
     v.field("min_region_px", min_region_px, "Regions with fewer depth pixels are dropped.", schema::range(3, 100000));
     v.field("respect_segments", respect_segments,
             "Never join pixels that the RGB segmentation puts on different faces (splits adjacent boxes).");
+    v.field("noise_reference_m", noise_reference_m,
+            "The limits above (and normals.max_depth_jump_m) are set for frames of this depth noise (m, as the "
+            "smoothing measures it: ~13.7 mm for single frames at 1 % at 1 m); a noisier frame widens them by the "
+            "square root of the ratio, at most 2x (a 1.5 % sensor: 1.16x). Without it, small tops of a noisier "
+            "sensor break up into fragments. 0 = fixed.",
+            schema::range(0.0, 0.1));
   }
 };
+
+/// How much a frame of depth noise `noise_m` widens the region growing's limits (1 up to 2).
+double growth_noise_scale(const RegionGrowingOptions& options, double noise_m);
 
 /// Regions on the grid: pixel lists, largest first, and the region of each pixel.
 struct Regions {
@@ -278,7 +294,9 @@ struct Regions {
 class RegionGrower {
  public:
   explicit RegionGrower(const RegionGrowingOptions& options) : options_(options) {}
-  Regions grow(const OrganizedCloud& cloud, const std::vector<Eigen::Vector3f>& normals) const;
+  /// `noise_scale` (>= 1, growth_noise_scale) widens the limits for frames noisier than they were set for.
+  Regions grow(const OrganizedCloud& cloud, const std::vector<Eigen::Vector3f>& normals,
+               double noise_scale = 1.0) const;
 
  private:
   RegionGrowingOptions options_;
