@@ -300,11 +300,7 @@ void EdgeFitter::read_border(Face& face, const OrganizedCloud& cloud) const {
     const Eigen::Vector3d p = centre + axes.col(0) * u + axes.col(1) * v;
     if (bin_from_base) {
       // Beyond the inner walls is the wall itself: higher, but nothing that hides the face.
-      const Eigen::Vector3d in_bin = *bin_from_base * p;
-      if (std::abs(in_bin.x()) > calibration_.bin->size.x() / 2.0 ||
-          std::abs(in_bin.y()) > calibration_.bin->size.y() / 2.0) {
-        return;
-      }
+      if (!calibration_.bin->over_floor(*bin_from_base * p)) return;
     }
     const std::optional<std::size_t> index = depth_pixel(cloud, p);
     if (!index) return;

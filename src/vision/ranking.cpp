@@ -79,8 +79,7 @@ bool PickRanker::on_bin_wall(const Face& face) const {
   if (!bin_) return false;
   const double half_min_side = (options_.cup_diameter_m + 2.0 * options_.cup_margin_m) / 2.0;
   const Eigen::Vector3d in_bin = bin_->T_base_bin.inverse() * face.T_base_face.translation();
-  return std::abs(in_bin.x()) > bin_->size.x() / 2.0 - half_min_side ||
-         std::abs(in_bin.y()) > bin_->size.y() / 2.0 - half_min_side;
+  return !bin_->over_floor(in_bin, -half_min_side);
 }
 
 RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
@@ -139,26 +138,19 @@ RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
       reject("folded");
       continue;
     }
-    if (in_bin && bin_) {
-      const Eigen::Vector3d& size = bin_->size;
-      if (std::abs(in_bin->x()) > size.x() / 2.0 - cup_reach || std::abs(in_bin->y()) > size.y() / 2.0 - cup_reach) {
-        reject("near_wall");
-        continue;
-      }
+    if (in_bin && bin_ && !bin_->over_floor(*in_bin, -cup_reach)) {
+      reject("near_wall");
+      continue;
     }
     if (in_bin && bin_) {
       // Every corner of the face inside the bin's opening (the wall tops are not boxes).
-      const Eigen::Vector3d& size = bin_->size;
       const Transform face_in_bin = *bin_from_base * face.T_base_face;
       bool inside = true;
       for (const double sx : {-1.0, 1.0}) {
         for (const double sy : {-1.0, 1.0}) {
           const Eigen::Vector3d corner =
               face_in_bin * Eigen::Vector3d(sx * face.length_m / 2.0, sy * face.width_m / 2.0, 0.0);
-          if (std::abs(corner.x()) > size.x() / 2.0 + options_.outside_tolerance_m ||
-              std::abs(corner.y()) > size.y() / 2.0 + options_.outside_tolerance_m) {
-            inside = false;
-          }
+          if (!bin_->over_floor(corner, options_.outside_tolerance_m)) inside = false;
         }
       }
       if (!inside) {

@@ -4,6 +4,7 @@
 // program, millimetres only on the robot wire.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -40,6 +41,12 @@ struct CameraIntrinsics {
 struct BinGeometry {
   Transform T_base_bin = Transform::Identity();
   Eigen::Vector3d size{0.600, 0.400, 0.300};  ///< inner length x, width y, wall height z (m)
+
+  /// Whether `p_bin` (bin frame) lies over the inner floor grown by `margin_m` on every side (shrunk
+  /// when negative), at any height.
+  bool over_floor(const Eigen::Vector3d& p_bin, double margin_m = 0.0) const {
+    return std::abs(p_bin.x()) <= size.x() / 2.0 + margin_m && std::abs(p_bin.y()) <= size.y() / 2.0 + margin_m;
+  }
 };
 
 /// Everything that maps pixels to the robot: both cameras and the extrinsics.
