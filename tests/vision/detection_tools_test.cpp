@@ -86,6 +86,29 @@ TEST_F(DetectionTools, DetectWritesJsonAndOverlayPerFrameThatEvaluateJudges) {
       << blind.output;
 }
 
+TEST_F(DetectionTools, EvaluatePoolsSeveralRecordingsAndNamesEachFrameWithItsRecording) {
+  const fs::path second = root_ / "rec2";
+  const ToolRun sim = run(tool("binpick-sim") + " --scene single --seed 6 --frames 1 --out " + second.string());
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const fs::path summary = root_ / "pooled.json";
+  const ToolRun pooled = run(tool("binpick-evaluate") + " " + (root_ / "rec").string() + " " + second.string() +
+                             " --per-frame --json " + summary.string());
+  ASSERT_EQ(pooled.exit_code, 0) << pooled.output;
+  // Three frames of one box each, two recordings: every frame line says which recording it is.
+  EXPECT_NE(pooled.output.find("frame " + (root_ / "rec").string() + ":000001  pickable 1"), std::string::npos)
+      << pooled.output;
+  EXPECT_NE(pooled.output.find("frame " + second.string() + ":000000  pickable 1"), std::string::npos) << pooled.output;
+  std::ifstream in(summary);
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["frames"], 3);
+  EXPECT_EQ(j["pickable"], 3);
+  // Detections are files named by frame: two recordings would collide in one folder.
+  const ToolRun judged = run(tool("binpick-evaluate") + " " + (root_ / "rec").string() + " " + second.string() +
+                             " --detections " + (root_ / "detections").string());
+  EXPECT_EQ(judged.exit_code, 2);
+  EXPECT_NE(judged.output.find("--detections judges one RECORDING, 2 given"), std::string::npos) << judged.output;
+}
+
 TEST_F(DetectionTools, ErrorsNameTheFileAndTheFlag) {
   const ToolRun missing =
       run(tool("binpick-detect") + " " + (root_ / "nowhere").string() + " --out " + (root_ / "x").string());

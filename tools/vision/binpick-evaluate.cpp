@@ -1,9 +1,10 @@
-// binpick-evaluate: detections against the recording's truth.yaml: recall and
+// binpick-evaluate: detections against the recordings' truth.yaml: recall and
 // precision of the pickable top faces, rank 0 free, centre / normal / long-axis
-// errors, overall and per surface type. Judges DIR/<frame>.json written by
-// binpick-detect, or runs the pipeline itself; --per-frame lists every
-// detection with the truth box it matched and every pickable box missed, to
-// find the frames worth a look.
+// errors, overall and per surface type, pooled over every recording given (an
+// evaluation set is many simulated recordings, one per seed). Judges
+// DIR/<frame>.json written by binpick-detect, or runs the pipeline itself;
+// --per-frame lists every detection with the truth box it matched and every
+// pickable box missed, to find the frames worth a look.
 
 #include <algorithm>
 #include <cstdio>
@@ -74,15 +75,17 @@ void print_frame(const std::string& name, const vision::FrameEvaluation& evaluat
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string recording_path, detections_dir, profile, config_path, json_path;
+  std::vector<std::string> recording_paths;
+  std::string detections_dir, profile, config_path, json_path;
   bool per_frame = false;
   po::options_description flags(
-      "Usage: binpick-evaluate RECORDING [--detections DIR | --profile paper|fast] [--config FILE] [--json OUT] "
+      "Usage: binpick-evaluate RECORDING... [--detections DIR | --profile paper|fast] [--config FILE] [--json OUT] "
       "[--per-frame]\n"
-      "Compares detections with truth.yaml (pickable top faces, rank 0, pose errors per surface type)");
+      "Compares detections with truth.yaml (pickable top faces, rank 0, pose errors per surface type), pooled\n"
+      "over every RECORDING given");
   flags.add_options()("help,h", "this text")(
       "detections", po::value(&detections_dir),
-      "judge DIR/<frame>.json from binpick-detect instead of running the pipeline")(
+      "judge DIR/<frame>.json from binpick-detect instead of running the pipeline (one RECORDING only)")(
       "profile", po::value(&profile), "paper or fast (default: perception.profile of --config, else fast)")(
       "config", po::value(&config_path), "binpickd YAML configuration")("json", po::value(&json_path),
                                                                         "also write the summary as JSON")(
@@ -90,52 +93,65 @@ int main(int argc, char** argv) {
       "print each frame's counts, each detection (rank, matched truth box, errors, position) and each "
       "pickable box missed");
   po::options_description hidden;
-  hidden.add_options()("recording", po::value(&recording_path));
+  hidden.add_options()("recording", po::value(&recording_paths));
   po::variables_map vm;
   if (const auto status =
-          tools::parse_command_line(argc, argv, "binpick-evaluate", flags, hidden, "recording", 1, vm)) {
+          tools::parse_command_line(argc, argv, "binpick-evaluate", flags, hidden, "recording", -1, vm)) {
     return *status;
   }
-  if (recording_path.empty()) {
+  if (recording_paths.empty()) {
     std::cerr << "binpick-evaluate: no RECORDING given\n\n" << flags << '\n';
+    return 2;
+  }
+  if (!detections_dir.empty() && recording_paths.size() > 1) {
+    // DIR/<frame>.json names frames, not recordings: two recordings' frame_000000 would collide.
+    std::cerr << "binpick-evaluate: --detections judges one RECORDING, " << recording_paths.size() << " given\n";
     return 2;
   }
   try {
     const config::Config configuration = tools::tool_configuration(config_path, profile);
-    const recording::RecordingReader reader(recording_path);
-    std::unique_ptr<vision::Pipeline> pipeline;
-    if (detections_dir.empty()) {
-      pipeline = std::make_unique<vision::Pipeline>(configuration.perception, reader.info().calibration);
-    }
     vision::EvaluationSummary summary;
     std::vector<double> totals;
     const bool interactive = isatty(STDERR_FILENO) != 0;
-    int judged = 0;
-    const auto& names = reader.frame_names();
-    for (std::size_t k = 0; k < names.size(); ++k) {
-      const recording::RecordedFrame frame = reader.read_frame(names[k]);
-      if (!frame.truth) continue;
-      std::vector<BoxCandidate> candidates;
-      if (pipeline) {
-        const vision::DetectionResult result = pipeline->detect(frame.frames);
-        totals.push_back(result.total_ms());
-        candidates = result.candidates;
-      } else {
-        const std::filesystem::path file = std::filesystem::path(detections_dir) / (names[k] + ".json");
-        std::ifstream in(file);
-        if (!in) throw std::runtime_error(file.string() + ": cannot be read");
-        std::stringstream text;
-        text << in.rdbuf();
-        candidates = vision::candidates_from_detection_json(text.str(), file.string());
+    for (std::size_t r = 0; r < recording_paths.size(); ++r) {
+      const std::string& recording_path = recording_paths[r];
+      const recording::RecordingReader reader(recording_path);
+      std::unique_ptr<vision::Pipeline> pipeline;
+      if (detections_dir.empty()) {
+        pipeline = std::make_unique<vision::Pipeline>(configuration.perception, reader.info().calibration);
       }
-      const vision::FrameEvaluation evaluation = vision::evaluate_frame(candidates, *frame.truth);
-      summary.add(evaluation);
-      ++judged;
-      if (per_frame) print_frame(names[k], evaluation, candidates);
-      if (interactive) std::cerr << "\rbinpick-evaluate: " << (k + 1) << "/" << names.size() << std::flush;
+      int judged = 0;
+      const auto& names = reader.frame_names();
+      // Frame names repeat across recordings: with several, --per-frame names the recording too.
+      const std::string prefix = recording_paths.size() > 1 ? recording_path + ":" : "";
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        const recording::RecordedFrame frame = reader.read_frame(names[k]);
+        if (!frame.truth) continue;
+        std::vector<BoxCandidate> candidates;
+        if (pipeline) {
+          const vision::DetectionResult result = pipeline->detect(frame.frames);
+          totals.push_back(result.total_ms());
+          candidates = result.candidates;
+        } else {
+          const std::filesystem::path file = std::filesystem::path(detections_dir) / (names[k] + ".json");
+          std::ifstream in(file);
+          if (!in) throw std::runtime_error(file.string() + ": cannot be read");
+          std::stringstream text;
+          text << in.rdbuf();
+          candidates = vision::candidates_from_detection_json(text.str(), file.string());
+        }
+        const vision::FrameEvaluation evaluation = vision::evaluate_frame(candidates, *frame.truth);
+        summary.add(evaluation);
+        ++judged;
+        if (per_frame) print_frame(prefix + names[k], evaluation, candidates);
+        if (interactive) {
+          std::cerr << "\rbinpick-evaluate: recording " << (r + 1) << "/" << recording_paths.size() << ", frame "
+                    << (k + 1) << "/" << names.size() << std::flush;
+        }
+      }
+      if (judged == 0) throw std::runtime_error(recording_path + ": no frame has a truth.yaml");
     }
     if (interactive) std::cerr << '\n';
-    if (judged == 0) throw std::runtime_error(recording_path + ": no frame has a truth.yaml");
     std::sort(totals.begin(), totals.end());
     const double median_ms = totals.empty() ? 0.0 : totals[totals.size() / 2];
     std::printf("frames %d  pickable %d  detections %d  recall %.4f  precision %.4f  rank-0 not free %d\n",

@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# The simulated evaluation sets of docs/perception.md, rendered with binpick-sim
+# and judged with binpick-evaluate (pooled over each set's seeds). Recordings
+# are rendered once into OUT and reused, so two builds can be compared on the
+# same frames:
+#
+#   bench/perception_sets.sh [--bin DIR] [--config FILE] [--profile P] OUT [SET...]
+#
+# SET is any of the names below (default: all). Prints one summary line and one
+# error line per set; --per-frame output of each set is kept in OUT/<set>.txt.
+set -euo pipefail
+
+bin=build/bin
+config=()
+profile=()
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --bin) bin=$2; shift 2 ;;
+    --config) config=(--config "$2"); shift 2 ;;
+    --profile) profile=(--profile "$2"); shift 2 ;;
+    -h|--help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -*) echo "perception_sets.sh: unknown flag $1" >&2; exit 2 ;;
+    *) break ;;
+  esac
+done
+if [[ $# -lt 1 ]]; then
+  echo "perception_sets.sh: no OUT folder given (--help)" >&2
+  exit 2
+fi
+out=$1; shift
+
+# name: binpick-sim flags; first seed; last seed. Seeds 301 and up were never
+# looked at while tuning until the session that reported them as held out.
+declare -A flags=(
+  [cluttered]="--scene cluttered --frames 2"
+  [adjacent]="--scene adjacent --frames 2"
+  [adjacent-avg4]="--scene adjacent --frames 2 --depth-frames 4"
+  [heldout-cluttered]="--scene cluttered --frames 1"
+  [heldout-adjacent]="--scene adjacent --frames 1"
+  [heldout-stacked]="--scene stacked --frames 1"
+  [tilted]="--scene tilted --frames 1"
+  [noise-1.5]="--scene cluttered --frames 1 --tof-noise 1.5"
+  [noise-2]="--scene cluttered --frames 1 --tof-noise 2"
+)
+declare -A seeds=(
+  [cluttered]="11 13" [adjacent]="11 21" [adjacent-avg4]="11 21"
+  [heldout-cluttered]="301 316" [heldout-adjacent]="301 306" [heldout-stacked]="301 306"
+  [tilted]="401 424" [noise-1.5]="301 316" [noise-2]="301 316"
+)
+order=(cluttered adjacent adjacent-avg4 heldout-cluttered heldout-adjacent heldout-stacked tilted noise-1.5 noise-2)
+sets=("$@")
+[[ ${#sets[@]} -eq 0 ]] && sets=("${order[@]}")
+for set in "${sets[@]}"; do
+  [[ -n "${flags[$set]:-}" ]] || { echo "perception_sets.sh: no set named $set (one of: ${order[*]})" >&2; exit 2; }
+done
+for tool in binpick-sim binpick-evaluate; do
+  [[ -x "$bin/$tool" ]] || { echo "perception_sets.sh: $bin/$tool not found (--bin DIR)" >&2; exit 2; }
+done
+
+mkdir -p "$out"
+for set in "${sets[@]}"; do
+  read -r first last <<<"${seeds[$set]}"
+  recordings=()
+  for ((seed = first; seed <= last; ++seed)); do
+    rec="$out/$set/seed-$seed"
+    recordings+=("$rec")
+    if [[ ! -d "$rec" ]]; then
+      # Rendered aside and renamed, so an interrupted run leaves no half recording to reuse.
+      rm -rf "$rec.part"
+      # shellcheck disable=SC2086  # the set's flags are words
+      "$bin/binpick-sim" ${flags[$set]} --seed "$seed" --out "$rec.part" >/dev/null
+      mv "$rec.part" "$rec"
+    fi
+  done
+  "$bin/binpick-evaluate" "${recordings[@]}" "${config[@]}" "${profile[@]}" --per-frame --json "$out/$set.json" \
+    >"$out/$set.txt" 2>/dev/null
+  printf '%-18s %s\n' "$set" "$(grep '^frames ' "$out/$set.txt")"
+  printf '%-18s %s\n' "" "$(grep '^all ' "$out/$set.txt")"
+done
