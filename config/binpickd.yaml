@@ -528,6 +528,10 @@ perception:
       # perspective, as a tall box beside the face does along the ray (rise x the ray's slope, 40 mm
       # for a box 20 cm higher near the bin wall). 0.5 = every higher point counts. [0 to 0.5]
       border_reach_m: 0.02
+      # A side of the outline with at least this share of its surroundings higher than the face is
+      # one a higher surface may hide the face under; where the face's own level goes on past such a
+      # side (within border_height_m), the face likely does (ranking.max_continued_m). [0 to 1]
+      higher_side_share: 0.5
       # A box lies flat unless its points say otherwise: when the tilt between the refitted plane
       # and the bin floor is within this chi-square (2 dof, from the fit's own residuals), the face
       # takes the floor's normal. Most boxes lie flat, a small face's plane is uncertain by several
@@ -695,6 +699,16 @@ perception:
     # between them is counted as hidden); visible parts of boxes beside or under taller ones
     # 0.25-0.34. [0 to 1]
     max_hidden_share: 0.22
+    # A face whose own level goes on past its outline for more than this length (m) on a side mostly
+    # against higher surfaces (edge_fit.higher_side_share), with more than continued_border of its
+    # outline against them, likely goes on under them: the visible part of a box under another one,
+    # cut by the upper box's side across its top. Offered only when no other face is, like a partly
+    # hidden one (1 = off). Free tops measured at most one 5 mm sample there. [0 to 1]
+    max_continued_m: 0.008
+    # The share of the outline against higher surfaces above which max_continued_m applies. Visible
+    # parts of boxes under others measured 0.18-0.24; free tops reaching past a side against a
+    # leaning box's face (tilted scenes) 0.19-0.24 too. [0 to 1]
+    continued_border: 0.18
     # A face tilted at least level_first_deg that rises towards a lower face and has points above
     # that face's plane within this distance of its outline leans on its box: the lower face is
     # covered. The lower face's outline stops where the leaning box hides it, short of the box's

@@ -291,6 +291,14 @@ void EdgeFitter::read_border(Face& face, const OrganizedCloud& cloud) const {
   const double half_w = face.width_m / 2.0 + options_.border_offset_m;
   constexpr double kSpacing = 0.005;
   int seen = 0, higher = 0;
+  // Per side: samples read, higher ones, and the outline length where the face's own level goes on.
+  struct Side {
+    int seen = 0;
+    int higher = 0;
+    double level_m = 0.0;
+  };
+  std::array<Side, 4> sides{};
+  Side* side = nullptr;
   double hidden_m2 = 0.0;
   std::optional<Transform> bin_from_base;
   if (calibration_.bin) bin_from_base = calibration_.bin->T_base_bin.inverse();
@@ -307,6 +315,8 @@ void EdgeFitter::read_border(Face& face, const OrganizedCloud& cloud) const {
     const double rise = up.dot(cloud.points[*index].cast<double>() - centre);
     if (rise <= options_.border_height_m) {
       ++seen;
+      ++side->seen;
+      if (rise >= -options_.border_height_m) side->level_m += step;
       return;
     }
     // The edge of the higher surface that ends the sensor's view of the face lies rise x the ray's slope
@@ -328,20 +338,36 @@ void EdgeFitter::read_border(Face& face, const OrganizedCloud& cloud) const {
     }
     ++higher;
     ++seen;
+    ++side->seen;
+    ++side->higher;
   };
   const int along_l = std::max(2, static_cast<int>(2.0 * half_l / kSpacing));
   const int along_w = std::max(2, static_cast<int>(2.0 * half_w / kSpacing));
   for (int k = 0; k <= along_l; ++k) {
     const double u = -half_l + 2.0 * half_l * k / along_l;
+    side = &sides[0];
     sample(u, half_w, axes.col(1), 2.0 * half_l / (along_l + 1));
+    side = &sides[1];
     sample(u, -half_w, -axes.col(1), 2.0 * half_l / (along_l + 1));
   }
   for (int k = 0; k <= along_w; ++k) {
     const double v = -half_w + 2.0 * half_w * k / along_w;
+    side = &sides[2];
     sample(half_l, v, axes.col(0), 2.0 * half_w / (along_w + 1));
+    side = &sides[3];
     sample(-half_l, v, -axes.col(0), 2.0 * half_w / (along_w + 1));
   }
   face.higher_border = seen > 0 ? static_cast<double>(higher) / seen : 0.0;
+  // The visible part of a box under another one ends where the upper box's side crosses it, rarely
+  // along the lower box's own edges: past the outline's side against the upper box, the lower top
+  // goes on at the face's level where the crossing side leaves room. A free box beside a taller one
+  // has a drop or the taller box there.
+  face.continued_side_m = 0.0;
+  for (const Side& s : sides) {
+    if (s.seen > 0 && s.higher >= options_.higher_side_share * s.seen) {
+      face.continued_side_m = std::max(face.continued_side_m, s.level_m);
+    }
+  }
   const double area = face.length_m * face.width_m;
   face.hidden_share = area + hidden_m2 > 0.0 ? hidden_m2 / (area + hidden_m2) : 0.0;
 }

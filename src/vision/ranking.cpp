@@ -185,12 +185,16 @@ RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
         if (std::isnan(below) || z > below) below = z;
       }
     }
-    const bool hidden =
-        face.higher_border > options_.max_higher_border || face.hidden_share > options_.max_hidden_share;
+    const bool continues_under =
+        face.higher_border > options_.continued_border && face.continued_side_m > options_.max_continued_m;
+    const bool hidden = face.higher_border > options_.max_higher_border ||
+                        face.hidden_share > options_.max_hidden_share || continues_under;
     if (face.higher_border > options_.max_higher_border) {
       reject("bordered_by_higher");
-    } else if (hidden) {
+    } else if (face.hidden_share > options_.max_hidden_share) {
       reject("partly_hidden");
+    } else if (continues_under) {
+      reject("continues_under");
     }
     BoxCandidate candidate;
     candidate.T_base_face = face.T_base_face;

@@ -359,6 +359,30 @@ TEST(EdgeFit, AHigherBoxOnTheSensorsSideMayHideTheFacesTop) {
   EXPECT_LT(hidden_share("tall far away", -0.15, 0.15), 0.02);
 }
 
+TEST(EdgeFit, ALowTopGoingOnUnderAHigherBoxIsToldFromAFreeTopBesideATallBox) {
+  // The face x in [-0.12, -0.04] of a 24 cm low box a shorter box lies on: the upper box's side runs 5 mm
+  // outside the face's +x side and ends 30 mm short of the face's corner, where the low top goes on at the
+  // face's level. The same face as a free box of its own beside a tall box on the floor has the floor
+  // there instead.
+  const Eigen::Vector3d part{0.08, 0.16, 0.04};
+  const SceneBox low = flat_box(1, 0.0, 0.0, 0.0, {0.24, 0.16, 0.04});
+  const SceneBox upper = flat_box(2, 0.015, -0.02, 0.0, {0.10, 0.14, 0.08}, 0.04);
+  const SceneBox free_part = flat_box(1, -0.08, 0.0, 0.0, part);
+  const SceneBox tall = flat_box(2, 0.015, -0.02, 0.0, {0.10, 0.14, 0.12});
+  const Scene under = render_scene("low under turned", {low, upper});
+  const Scene beside = render_scene("free beside tall", {free_part, tall});
+  const EdgeFitOptions options;
+  Face seen_part = rough_face(beside.boxes[0], {0.0, 0.0}, 0.0, 0.0);
+  Face free_face = seen_part;
+  EdgeFitter(options, under.calibration).read_border(seen_part, cloud_of(under));
+  EdgeFitter(options, beside.calibration).read_border(free_face, cloud_of(beside));
+  const RankingOptions ranking;
+  EXPECT_GT(seen_part.higher_border, ranking.continued_border);
+  EXPECT_GT(seen_part.continued_side_m, 0.015);  // up to 30 mm of the side, less the ToF's blur
+  EXPECT_GT(free_face.higher_border, ranking.continued_border);
+  EXPECT_LT(free_face.continued_side_m, ranking.max_continued_m);
+}
+
 TEST(EdgeFit, OptionsAreChecked) {
   EdgeFitOptions bad;
   bad.search_m = 0.0;

@@ -174,6 +174,26 @@ TEST(PickRanker, FacesThatMayBeHiddenAreOfferedOnlyWhenNothingElseIs) {
   EXPECT_EQ(PickRanker(off, bin()).rank({partly_hidden, clear}).candidates.size(), 2u);
 }
 
+TEST(PickRanker, AFaceGoingOnUnderAHigherSurfaceIsOfferedOnlyWhenNothingElseIs) {
+  Face continues = face(-0.15, 0.0, 0.05, 0.12, 0.08);
+  continues.higher_border = 0.23;     // below max_higher_border
+  continues.continued_side_m = 0.02;  // its level goes on past the side against the higher box
+  Face beside_tall = face(0.15, 0.0, 0.02, 0.12, 0.08);
+  beside_tall.higher_border = 0.23;
+  beside_tall.continued_side_m = 0.005;  // one sample: noise at a corner
+  Face touching_level = face(0.0, 0.1, 0.02, 0.12, 0.08);
+  touching_level.higher_border = 0.10;  // a neighbour of its own height, little higher around it
+  touching_level.continued_side_m = 0.03;
+  const PickRanker ranker(RankingOptions{}, bin());
+  const RankingSummary s = ranker.rank({continues, beside_tall, touching_level});
+  EXPECT_EQ(s.verdicts, (std::vector<std::string>{"continues_under", "offered", "offered"}));
+  EXPECT_EQ(s.candidates.size(), 2u);
+  EXPECT_EQ(ranker.rank({continues}).candidates.size(), 1u);
+  RankingOptions off;
+  off.max_continued_m = 1.0;
+  EXPECT_EQ(PickRanker(off, bin()).rank({continues, beside_tall}).candidates.size(), 2u);
+}
+
 TEST(PickRanker, AGlossyFaceWithoutDepthAtItsCentreIsNotARing) {
   Face glossy = face(0.0, 0.0, 0.25, 0.2, 0.2);
   std::erase_if(glossy.support, [](const Eigen::Vector3f& p) { return p.head<2>().norm() < 0.06f; });

@@ -83,8 +83,12 @@ void print_faces(std::ostream& out, const std::string& frame, const vision::Pipe
         << std::lround(face.width_m * 1000.0) << " mm, tilt " << std::lround(tilt) << " deg, "
         << (face.fold_deg > 0.0 ? "fold " + std::to_string(std::lround(face.fold_deg)) + " deg, " : "")
         << face.support.size() << " points, higher border " << std::lround(face.higher_border * 100.0) << " %, hidden "
-        << std::lround(face.hidden_share * 100.0) << " %, " << (face.rgb_outline ? "RGB" : "depth")
-        << " outline: " << (k < trace.verdicts.size() ? trace.verdicts[k] : "?") << '\n';
+        << std::lround(face.hidden_share * 100.0) << " %, "
+        << (face.continued_side_m > 0.0
+                ? "level past a higher side " + std::to_string(std::lround(face.continued_side_m * 1000.0)) + " mm, "
+                : "")
+        << (face.rgb_outline ? "RGB" : "depth") << " outline: " << (k < trace.verdicts.size() ? trace.verdicts[k] : "?")
+        << '\n';
   }
 }
 

@@ -38,6 +38,7 @@ struct EdgeFitOptions {
   double border_offset_m = 0.010;   ///< the outline's surroundings are read this far outside it
   double border_height_m = 0.015;   ///< a surrounding point this far above the face's plane is higher
   double border_reach_m = 0.020;    ///< and counts where the higher surface reaches this near above the sample
+  double higher_side_share = 0.5;   ///< a side with this share of its surroundings higher may hide the face under them
   double floor_parallel_chi2 = 25.0;  ///< a plane this consistent with the bin floor's normal takes it (0 = never)
   double fold_chi2 = 300.0;           ///< two parts of a face whose planes differ this surely are folded (0 = never)
   double inward_check_m = 0.007;      ///< a side moved further inside the depth rectangle must leave depth off the face
@@ -92,6 +93,11 @@ struct EdgeFitOptions {
             "beside the face does along the ray (rise x the ray's slope, 40 mm for a box 20 cm higher near the "
             "bin wall). 0.5 = every higher point counts.",
             schema::range(0.0, 0.5));
+    v.field("higher_side_share", higher_side_share,
+            "A side of the outline with at least this share of its surroundings higher than the face is one a "
+            "higher surface may hide the face under; where the face's own level goes on past such a side (within "
+            "border_height_m), the face likely does (ranking.max_continued_m).",
+            schema::range(0.0, 1.0));
     v.field("floor_parallel_chi2", floor_parallel_chi2,
             "A box lies flat unless its points say otherwise: when the tilt between the refitted plane and the bin "
             "floor is within this chi-square (2 dof, from the fit's own residuals), the face takes the floor's normal. "

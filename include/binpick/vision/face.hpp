@@ -22,6 +22,7 @@ struct Face {
   bool rgb_outline = false;                   ///< centre and axis from the RGB outline (else from the depth points)
   double higher_border = 0.0;                 ///< share of the outline against a surface higher than the face
   double hidden_share = 0.0;                  ///< share of its top that higher neighbours may hide from the ToF
+  double continued_side_m = 0.0;              ///< its level going on past a side against higher surfaces (m)
   double raised_share = 0.0;                  ///< share of the depth points inside it well above its plane
   std::optional<double> sunken_share;         ///< share of them well below it (seen through a hole); unset: not read
   double fold_deg = 0.0;                      ///< angle between the planes of two parts of it that surely differ

@@ -33,6 +33,8 @@ struct RankingOptions {
   int min_box_points = 30;             ///< fewer depth points make noise or a wall edge, not a box
   double max_higher_border = 0.25;     ///< a face with more of its outline against higher surfaces may be hidden
   double max_hidden_share = 0.22;      ///< a face higher neighbours may hide more of is likely a part of a box
+  double max_continued_m = 0.008;      ///< a face whose level goes on this far past a side against higher ones
+  double continued_border = 0.18;      ///< and with more of its outline against them may go on under them
   double lean_reach_m = 0.025;         ///< a leaning face rising to within this of a face's outline leans on it
   double max_fold_deg = 20.0;          ///< a face whose parts' planes differ more is two faces (a box's ridge)
   double max_raised_share = 0.08;      ///< a face with more of its points well above it carries something
@@ -93,6 +95,18 @@ struct RankingOptions {
             "itself is likely less than the 90 % of a top that counts as visible: offered only when no other "
             "face is (1 = off). Free tops beside taller boxes measured up to 0.18 (a gap between them is "
             "counted as hidden); visible parts of boxes beside or under taller ones 0.25-0.34.",
+            schema::range(0.0, 1.0));
+    v.field("max_continued_m", max_continued_m,
+            "A face whose own level goes on past its outline for more than this length (m) on a side mostly "
+            "against higher surfaces (edge_fit.higher_side_share), with more than continued_border of its outline "
+            "against them, likely goes on under them: the visible part of a box under another one, cut by the "
+            "upper box's side across its top. Offered only when no other face is, like a partly hidden one "
+            "(1 = off). Free tops measured at most one 5 mm sample there.",
+            schema::range(0.0, 1.0));
+    v.field("continued_border", continued_border,
+            "The share of the outline against higher surfaces above which max_continued_m applies. Visible parts "
+            "of boxes under others measured 0.18-0.24; free tops reaching past a side against a leaning box's face "
+            "(tilted scenes) 0.19-0.24 too.",
             schema::range(0.0, 1.0));
     v.field("lean_reach_m", lean_reach_m,
             "A face tilted at least level_first_deg that rises towards a lower face and has points above that "
