@@ -46,7 +46,10 @@ FrameEvaluation evaluate_frame(const std::vector<BoxCandidate>& detections, cons
   for (const auto& box : truth.boxes) {
     faces.push_back(recording::top_face(box));
     pickable.push_back(recording::is_pickable(box, truth));
-    if (pickable.back()) ++out.pickable;
+    if (pickable.back()) {
+      ++out.pickable;
+      ++out.pickable_by_surface[box.surface];
+    }
   }
   std::vector<bool> taken(faces.size(), false);
   for (std::size_t rank = 0; rank < detections.size(); ++rank) {
@@ -105,6 +108,7 @@ void EvaluationSummary::add(const FrameEvaluation& frame) {
   true_positives += frame.true_positives;
   false_positives += frame.false_positives;
   if (!frame.rank0_free) ++rank0_failures;
+  for (const auto& [surface, count] : frame.pickable_by_surface) pickable_by_surface[surface] += count;
   for (const FaceMatch& m : frame.matches) {
     if (!m.pickable) continue;
     accumulate(overall, m);

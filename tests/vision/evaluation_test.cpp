@@ -56,5 +56,18 @@ TEST(EvaluateFrame, ASecondDetectionOfAFaceIsFalse) {
   EXPECT_TRUE(e.missed.empty());
 }
 
+TEST(EvaluationSummary, CountsPickableBoxesPerSurfaceFoundOrNot) {
+  // Per surface type, found / pickable: a glossy box missed in both frames still shows as 0 of 2.
+  recording::FrameTruth truth;
+  truth.boxes = {box_at(1, -0.10, 0.0), box_at(2, 0.10, 0.0)};
+  truth.boxes[0].surface = "none";
+  truth.boxes[1].surface = "glossy";
+  EvaluationSummary summary;
+  for (int frame = 0; frame < 2; ++frame) summary.add(evaluate_frame({detection(-0.10, 0.0, 0.10, 0.08)}, truth));
+  EXPECT_EQ(summary.pickable_by_surface, (std::map<std::string, int>{{"glossy", 2}, {"none", 2}}));
+  EXPECT_EQ(summary.by_surface["none"].count, 2);
+  EXPECT_EQ(summary.by_surface.count("glossy"), 0U);
+}
+
 }  // namespace
 }  // namespace binpick::vision

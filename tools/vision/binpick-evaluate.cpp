@@ -39,12 +39,13 @@ nlohmann::ordered_json stats_json(const vision::ErrorStats& s) {
           {"axis_max_deg", s.axis_max_deg}};
 }
 
-std::string stats_line(const std::string& name, const vision::ErrorStats& s) {
+// Found / pickable, then the errors of the boxes found (mean / max).
+std::string stats_line(const std::string& name, const vision::ErrorStats& s, int pickable) {
   char line[256];
   std::snprintf(line, sizeof line,
-                "%-10s %5d  centre %6.2f / %6.2f mm  normal %5.2f / %5.2f deg  axis %5.2f / %5.2f deg", name.c_str(),
-                s.count, s.centre_mean_mm, s.centre_max_mm, s.normal_mean_deg, s.normal_max_deg, s.axis_mean_deg,
-                s.axis_max_deg);
+                "%-10s %4d / %4d  centre %6.2f / %6.2f mm  normal %5.2f / %5.2f deg  axis %5.2f / %5.2f deg",
+                name.c_str(), s.count, pickable, s.centre_mean_mm, s.centre_max_mm, s.normal_mean_deg, s.normal_max_deg,
+                s.axis_mean_deg, s.axis_max_deg);
   return line;
 }
 
@@ -159,8 +160,13 @@ int main(int argc, char** argv) {
                 summary.rank0_failures);
     if (!totals.empty())
       std::printf("median detection time %.1f ms (%s profile)\n", median_ms, configuration.perception.profile.c_str());
-    std::printf("%s\n", stats_line("all", summary.overall).c_str());
-    for (const auto& [surface, stats] : summary.by_surface) std::printf("%s\n", stats_line(surface, stats).c_str());
+    std::printf("%s\n", stats_line("all", summary.overall, summary.pickable).c_str());
+    // Every surface with a pickable box, found or not, so a surface whose boxes were all missed shows.
+    for (const auto& [surface, pickable] : summary.pickable_by_surface) {
+      const auto found = summary.by_surface.find(surface);
+      const vision::ErrorStats stats = found == summary.by_surface.end() ? vision::ErrorStats{} : found->second;
+      std::printf("%s\n", stats_line(surface, stats, pickable).c_str());
+    }
     if (!json_path.empty()) {
       nlohmann::ordered_json out;
       out["frames"] = summary.frames;
@@ -171,7 +177,12 @@ int main(int argc, char** argv) {
       out["rank0_failures"] = summary.rank0_failures;
       if (!totals.empty()) out["median_ms"] = median_ms;
       out["overall"] = stats_json(summary.overall);
-      for (const auto& [surface, stats] : summary.by_surface) out["by_surface"][surface] = stats_json(stats);
+      for (const auto& [surface, pickable] : summary.pickable_by_surface) {
+        const auto found = summary.by_surface.find(surface);
+        out["by_surface"][surface] =
+            stats_json(found == summary.by_surface.end() ? vision::ErrorStats{} : found->second);
+        out["by_surface"][surface]["pickable"] = pickable;
+      }
       std::ofstream(json_path) << out.dump(2) << '\n';
     }
   } catch (const std::exception& error) {

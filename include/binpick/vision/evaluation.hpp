@@ -49,7 +49,8 @@ struct FrameEvaluation {
   int false_positives = 0;  ///< unmatched, duplicate or not pickable
   bool rank0_free = true;   ///< rank 0 is a pickable box (true when nothing is detected and nothing is pickable)
   std::vector<FaceMatch> matches;
-  std::vector<int> missed;  ///< ids of the pickable boxes no detection matched
+  std::vector<int> missed;                         ///< ids of the pickable boxes no detection matched
+  std::map<std::string, int> pickable_by_surface;  ///< pickable boxes per surface type
 };
 
 FrameEvaluation evaluate_frame(const std::vector<BoxCandidate>& detections, const recording::FrameTruth& truth,
@@ -72,7 +73,8 @@ struct EvaluationSummary {
   int false_positives = 0;
   int rank0_failures = 0;
   ErrorStats overall;
-  std::map<std::string, ErrorStats> by_surface;
+  std::map<std::string, ErrorStats> by_surface;  ///< of the true positives: count is the boxes found
+  std::map<std::string, int> pickable_by_surface;
   double recall() const { return pickable > 0 ? static_cast<double>(true_positives) / pickable : 1.0; }
   double precision() const { return detections > 0 ? static_cast<double>(true_positives) / detections : 1.0; }
   void add(const FrameEvaluation& frame);
