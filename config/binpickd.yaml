@@ -906,6 +906,11 @@ sim:
     bayer: false
     # Brightness lost at the corners (0..1). [0 to 0.9]
     vignetting: 0.15
+    # Radius of the boxes' edges: a carton's board folds round, not sharp, so its surface turns away
+    # from the light over the last millimetres to each edge and every edge shades darker; two boxes
+    # pressed together show a dark line between them even without a gap. Only the colour image: the
+    # ToF's 6.5 mm pixels keep sharp edges. 0 = sharp. [0 to 10]
+    edge_round_mm: 2
   # Pick success criteria, from ground truth.
   judge:
     # Suction cup diameter (mm); the cup must sit fully on the top face. [5 to 200]

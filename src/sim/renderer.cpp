@@ -32,8 +32,10 @@ struct FaceGeom {
   cv::Vec3f centre;  // face centre
   cv::Vec3f u, v;    // in-plane axes
   float hu = 0.0f, hv = 0.0f;
-  float up = 0.0f;   // normal's z in the bin frame (sky light)
-  bool plus = true;  // + side of its axis
+  float up = 0.0f;                 // normal's z in the bin frame (sky light)
+  float u_up = 0.0f, v_up = 0.0f;  // the in-plane axes' z in the bin frame
+  bool rounded = false;            // a carton's face, whose edges fold round
+  bool plus = true;                // + side of its axis
   // raster
   cv::Point2f q[4];
   float inv_a = 0.0f, inv_b = 0.0f, inv_c = 0.0f;  // 1/z = a u + b v + c over the raster
@@ -77,6 +79,9 @@ std::vector<FaceGeom> face_geometry(const std::vector<RenderObject>& objects, co
       g.hu = static_cast<float>(hu);
       g.hv = static_cast<float>(hv);
       g.up = static_cast<float>(normal.z());
+      g.u_up = static_cast<float>(u.z());
+      g.v_up = static_cast<float>(v.z());
+      g.rounded = box.kind == BoxKind::box;
       const Eigen::Vector3d corner[4] = {centre_c - u_c * hu - v_c * hv, centre_c + u_c * hu - v_c * hv,
                                          centre_c + u_c * hu + v_c * hv, centre_c - u_c * hu + v_c * hv};
       bool in_front = true;
@@ -428,6 +433,7 @@ cv::Mat SceneRenderer::shade_rgb(const std::vector<RenderObject>& objects, const
   const int height = view.camera.height;
   cv::Mat image(height, width, CV_8UC3);
   const float half_diagonal2 = static_cast<float>((width * width + height * height) / 4.0);
+  const auto edge_round = static_cast<float>(o.edge_round_mm * 0.001);
   cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& range) {
     for (int y = range.start; y < range.end; ++y) {
       cv::Vec3b* out = image.ptr<cv::Vec3b>(y);
@@ -440,8 +446,29 @@ cv::Mat SceneRenderer::shade_rgb(const std::vector<RenderObject>& objects, const
           const Material& material = object.look->material;
           const cv::Vec3f albedo = albedo_at(h, *object.look);
           const float distance = static_cast<float>(cv::norm(h.point));
-          const float cos_light = std::max(0.0f, -h.face->n.dot(h.point) / distance);
-          const float sky = static_cast<float>(o.ambient) * (0.55f + 0.45f * std::max(0.0f, h.face->up));
+          const FaceGeom& g = *h.face;
+          cv::Vec3f normal = g.n;
+          float up = g.up;
+          if (g.rounded && edge_round > 0.0f) {
+            // Within the radius of an edge the surface turns towards the outside of the face: a quarter
+            // circle, sin(turn) = (radius - distance to the edge) / radius, as far as 80 deg.
+            const auto turn = [&](float offset, float half) {
+              const float rest = half - std::abs(offset);
+              if (rest >= edge_round) return 0.0f;
+              const float s = std::min(0.985f, (edge_round - rest) / edge_round);
+              return std::copysign(s / std::sqrt(1.0f - s * s), offset);  // tan(turn), outwards
+            };
+            const float tu = turn(h.u, g.hu);
+            const float tv = turn(h.v, g.hv);
+            if (tu != 0.0f || tv != 0.0f) {
+              normal = g.n + g.u * tu + g.v * tv;
+              const float length = static_cast<float>(cv::norm(normal));
+              normal /= length;
+              up = (g.up + g.u_up * tu + g.v_up * tv) / length;
+            }
+          }
+          const float cos_light = std::max(0.0f, -normal.dot(h.point) / distance);
+          const float sky = static_cast<float>(o.ambient) * (0.55f + 0.45f * std::max(0.0f, up));
           const float diffuse = sky + static_cast<float>(o.ring_light) * cos_light;
           const float specular = material.specular * std::pow(cos_light, material.shininess);
           colour = albedo * diffuse + cv::Vec3f(specular, specular, specular);

@@ -200,6 +200,41 @@ TEST(RgbModel, BayerDeliveryKeepsTheColours) {
   EXPECT_GT(cv::norm(x, y, cv::NORM_INF), 0.0);
 }
 
+TEST(RgbModel, TwoCartonsPressedTogetherShowTheirRoundedEdgesAsADarkLine) {
+  // Two plain boxes touching along x = 0, no gap: their folded edges turn away from the light, so the
+  // line between them is darker than either top; with sharp edges it is not.
+  const auto seam_and_tops = [](double edge_round_mm) {
+    SimOptions options = noiseless();
+    options.rig.rgb_width = 2048;  // 0.5 mm pixels, as the cell's camera
+    options.rig.rgb_height = 1536;
+    options.rgb.blur_sigma_px = 0.0;
+    options.rgb.edge_round_mm = edge_round_mm;
+    Box left = upright_box(1, {0.12, 0.10, 0.08}, {-0.06, 0.0});
+    Box right = upright_box(2, {0.12, 0.10, 0.08}, {0.06, 0.0});
+    left.surface = right.surface = Surface::none;
+    const World world(options, {left, right});
+    cv::Mat grey;
+    cv::cvtColor(world.render().rgb.bgr, grey, cv::COLOR_BGR2GRAY);
+    const CellCalibration& c = world.true_calibration();
+    const auto pixel = [&](double x, double y) {
+      const Eigen::Vector3d in_rgb =
+          c.T_rgb_depth * (c.T_base_depth.inverse() * (world.bin().T_base_bin * Eigen::Vector3d(x, y, 0.08)));
+      const Eigen::Vector2d uv = c.rgb.project(in_rgb);
+      return cv::Point(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+    };
+    // The darkest pixel across the seam, and the darker of the two tops 20 mm from it.
+    int seam = 255;
+    const cv::Point at = pixel(0.0, 0.02);
+    for (int dx = -4; dx <= 4; ++dx) seam = std::min<int>(seam, grey.at<std::uint8_t>(at.y, at.x + dx));
+    const int tops = std::min(grey.at<std::uint8_t>(pixel(-0.02, 0.02)), grey.at<std::uint8_t>(pixel(0.02, 0.02)));
+    return std::make_pair(seam, tops);
+  };
+  const auto [rounded_seam, rounded_tops] = seam_and_tops(2.0);
+  EXPECT_LT(rounded_seam, 0.8 * rounded_tops);
+  const auto [sharp_seam, sharp_tops] = seam_and_tops(0.0);
+  EXPECT_GT(sharp_seam, 0.95 * sharp_tops);
+}
+
 TEST(RgbModel, ACharucoBoardIsDetected) {
   SimOptions options = noiseless();
   options.scene.arrangement = "single";

@@ -156,6 +156,7 @@ struct RgbOptions {
   double blur_sigma_px = 0.6;  ///< optics and demosaicing blur
   bool bayer = false;          ///< deliver through a BG Bayer mosaic and demosaicing, as a GigE camera would
   double vignetting = 0.15;    ///< brightness lost at the image corners
+  double edge_round_mm = 2.0;  ///< radius of the cartons' folded edges, shaded as rounded
 
   template <class V>
   void describe(V& v) {
@@ -167,6 +168,12 @@ struct RgbOptions {
     v.field("blur_sigma_px", blur_sigma_px, "Optical blur (px, Gaussian sigma); 0 disables.", schema::range(0.0, 5.0));
     v.field("bayer", bayer, "Mosaic (BG) and demosaic the image as a GigE camera delivers it.");
     v.field("vignetting", vignetting, "Brightness lost at the corners (0..1).", schema::range(0.0, 0.9));
+    v.field("edge_round_mm", edge_round_mm,
+            "Radius of the boxes' edges: a carton's board folds round, not sharp, so its surface turns away from "
+            "the light over the last millimetres to each edge and every edge shades darker; two boxes pressed "
+            "together show a dark line between them even without a gap. Only the colour image: the ToF's 6.5 mm "
+            "pixels keep sharp edges. 0 = sharp.",
+            schema::range(0.0, 10.0));
   }
 };
 
