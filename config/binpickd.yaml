@@ -755,6 +755,12 @@ cell:
   # read at start, so that the simulated bin survives a daemon restart as a real one would; empty: a
   # new scene at every start.
   virtual_world_file: ""
+  # Folder where every missed or dropped pick leaves the frame set its pose was detected in and that
+  # detection: one recording (recording-format.md) per daemon run, named by its UTC start, a frame
+  # per failure (frame.yaml notes: pick id, outcome, offered pose) and detections/<frame>.json;
+  # replay it with binpick-detect --explain. Written on a thread of its own; a write error is
+  # logged, never stops the cell. Empty: nothing kept.
+  failed_pick_dir: ""
   # The handoff log.
   handoff:
     # Folder of handoff.jsonl, its rotated files and the outstanding-pick record.

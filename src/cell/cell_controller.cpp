@@ -1,8 +1,12 @@
 #include "binpick/cell/cell_controller.hpp"
 
 #include <algorithm>
+#include <ctime>
+#include <filesystem>
 
 #include <spdlog/spdlog.h>
+
+#include "binpick/core/durable_file.hpp"
 
 namespace binpick::cell {
 
@@ -18,6 +22,19 @@ constexpr std::size_t kRememberedIds = 4096;
 
 std::chrono::milliseconds seconds_to_ms(double seconds) {
   return std::chrono::milliseconds(static_cast<std::int64_t>(seconds * 1000.0));
+}
+
+// parent/<UTC now, 20261218T233000Z>, with -2, -3, ... when a run of the same second took it.
+std::filesystem::path new_run_folder(const std::filesystem::path& parent) {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char stamp[32];
+  std::strftime(stamp, sizeof(stamp), "%Y%m%dT%H%M%SZ", &utc);
+  std::filesystem::path folder = parent / stamp;
+  for (int n = 2; std::filesystem::exists(folder); ++n)
+    folder = parent / (std::string(stamp) + "-" + std::to_string(n));
+  return folder;
 }
 }  // namespace
 
@@ -38,6 +55,9 @@ CellController::~CellController() { stop(); }
 void CellController::stop() {
   acquisition_.stop();
   detection_.stop();
+  // The failed picks' frame sets are what an integrator looks at afterwards: finish writing them.
+  if (!recording_.drain(std::chrono::seconds(5))) spdlog::warn("cell: a failed pick's frame set was not written");
+  recording_.stop();
   scanning_.stop();
 }
 
@@ -124,6 +144,7 @@ PickAnswer CellController::get_pick() {
       pick.id = log_.allocate_pick_id();
       pick.pose = make_pick_pose(candidates.front(), reference_yaw_rad_, pick.id);
       pick.offered_unix_ms = unix_time_ms();
+      pick.detected = detected_;
       HandoffRecord record;
       record.pick_id = pick.id;
       record.pose = pick.pose;
@@ -206,7 +227,10 @@ AckAnswer CellController::pick_result(std::uint32_t pick_id, robot::PickOutcome 
     if (was_in_transit) --stats_.picks_ok;
     settle(name, "none", was_in_transit ? "lost after the vacuum was confirmed" : "");
     // An aborted pick says nothing about the place; a miss or a drop does.
-    if (outcome != robot::PickOutcome::aborted) count_failure_at(active_->pose.position_mm);
+    if (outcome != robot::PickOutcome::aborted) {
+      count_failure_at(active_->pose.position_mm);
+      keep_failed_pick(*active_, name);
+    }
     active_.reset();
     apply(PickEvent::failed);
     ++stats_.picks_failed;
@@ -321,7 +345,7 @@ void CellController::on_captured(std::uint64_t generation, CaptureResult capture
     try {
       vision::DetectionResult result = detector_(frames, source_.calibration());
       std::lock_guard lock(mutex_);
-      on_detected(generation, std::move(result));
+      on_detected(generation, std::move(result), frames);
     } catch (const std::exception& error) {
       std::lock_guard lock(mutex_);
       on_detection_failed(generation, error.what());
@@ -359,13 +383,17 @@ void CellController::forget_confirmation() {
   streak_ = {};
 }
 
-void CellController::on_detected(std::uint64_t generation, vision::DetectionResult result) {
+void CellController::on_detected(std::uint64_t generation, vision::DetectionResult result, FrameSet frames) {
   if (generation != generation_ || scene_ != SceneState::detecting) return;
   ++stats_.detections;
   last_detection_ms_ = result.total_ms();
   stats_.detection_ms.push_back(last_detection_ms_);
   boxes_seen_ = result.boxes_seen;
-  candidates_ = std::move(result.candidates);
+  candidates_ = result.candidates;
+  // The images are shared, not copied: keeping them costs nothing until a pick fails.
+  detected_ = options_.failed_pick_dir.empty()
+                  ? nullptr
+                  : std::make_shared<const Detected>(Detected{std::move(frames), std::move(result)});
   fault_ = FaultCode::none;
   const auto offer = offerable(candidates_);
   spdlog::info("cell: detection {:.1f} ms: {} boxes seen, {} offerable ({})", last_detection_ms_, boxes_seen_,
@@ -409,6 +437,38 @@ void CellController::on_detected(std::uint64_t generation, vision::DetectionResu
                            : std::to_string(candidates_.size()) + " boxes left, all set aside after failed picks";
     apply(SceneEvent::detected_unpickable);
   }
+}
+
+void CellController::keep_failed_pick(const ActivePick& pick, const std::string& outcome) {
+  if (options_.failed_pick_dir.empty() || !pick.detected) return;
+  recording::RecordedFrame frame;
+  frame.frames = pick.detected->frames;
+  frame.notes = {
+      {"pick_id", std::to_string(pick.id)},
+      {"outcome", outcome},
+      {"offered_position_mm", fmt::format("{:.1f} {:.1f} {:.1f}", pick.pose.position_mm.x(), pick.pose.position_mm.y(),
+                                          pick.pose.position_mm.z())},
+      {"offered_face_mm", fmt::format("{:.0f} x {:.0f}", pick.pose.face_length_mm, pick.pose.face_width_mm)}};
+  recording_.post([this, frame = std::move(frame), detected = pick.detected, id = pick.id] {
+    try {
+      if (!failed_picks_) {
+        recording::RecordingInfo info;
+        info.source = source_.name();
+        info.calibration = source_.calibration();
+        // One recording per run: a restarted daemon never appends to a recording it did not open.
+        failed_picks_ = std::make_unique<recording::RecordingWriter>(new_run_folder(options_.failed_pick_dir), info);
+      }
+      const std::string name = failed_picks_->write_frame(frame);
+      const std::filesystem::path json = failed_picks_->directory() / "detections" / (name + ".json");
+      std::filesystem::create_directories(json.parent_path());
+      write_file_atomically(json, vision::to_detection_json(name, detected->result, reference_yaw_rad_));
+      spdlog::info("cell: pick {} failed; its frame set is {}", id,
+                   (failed_picks_->directory() / "frames" / name).string());
+    } catch (const std::exception& error) {
+      spdlog::error("cell: pick {}: could not keep the failed pick's frame set in {}: {}", id, options_.failed_pick_dir,
+                    error.what());
+    }
+  });
 }
 
 void CellController::on_scanned(std::uint32_t pick_id, ScanOutcome outcome) {

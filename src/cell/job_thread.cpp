@@ -1,7 +1,6 @@
 #include "binpick/cell/job_thread.hpp"
 
 #include <pthread.h>
-
 #include <spdlog/spdlog.h>
 
 namespace binpick::cell {
@@ -58,6 +57,15 @@ void JobThread::run() {
     lock.lock();
     running_job_ = false;
   }
+}
+
+bool JobThread::drain(Clock::duration timeout) const {
+  const Clock::time_point deadline = Clock::now() + timeout;
+  while (pending() > 0) {
+    if (Clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
 }
 
 }  // namespace binpick::cell

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <functional>
 #include <future>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -32,6 +33,12 @@ class ScriptedSource final : public FrameSource {
     ++captures_;
     CaptureResult result;
     result.status = CaptureStatus::ok;
+    // Tiny images of the calibration's sizes, numbered by the capture (a failed pick's recording keeps them).
+    result.frames.rgb.bgr =
+        cv::Mat(calibration_.rgb.height, calibration_.rgb.width, CV_8UC3, cv::Scalar::all(captures_));
+    result.frames.depth.depth =
+        cv::Mat(calibration_.depth.height, calibration_.depth.width, CV_16UC1, cv::Scalar(1000 + captures_));
+    result.frames.depth.depth_unit_m = calibration_.depth_unit_m;
     if (!statuses_.empty()) {
       result.status = statuses_.front();
       statuses_.pop_front();
@@ -51,7 +58,18 @@ class ScriptedSource final : public FrameSource {
   mutable std::mutex mutex_;
   std::deque<CaptureStatus> statuses_;
   int captures_ = 0;
-  CellCalibration calibration_;
+  CellCalibration calibration_ = small_calibration();
+
+  static CellCalibration small_calibration() {
+    CellCalibration c;
+    c.rgb.width = 16;
+    c.rgb.height = 12;
+    c.rgb.fx = c.rgb.fy = 20.0;
+    c.depth.width = 8;
+    c.depth.height = 6;
+    c.depth.fx = c.depth.fy = 10.0;
+    return c;
+  }
 };
 
 BoxCandidate candidate_at(double x, double y, double z) {
@@ -252,6 +270,53 @@ TEST_F(CellControllerTest, MissedPicksRescanAndTheThirdFailureSetsThePlaceAside)
   EXPECT_EQ(source_.captures(), 4);
   EXPECT_EQ(cell.stats().places_set_aside, 1);
   EXPECT_EQ(log_lines().size(), 3u);
+}
+
+TEST_F(CellControllerTest, AFailedPickLeavesItsFrameSetAndDetectionInARecording) {
+  options_.failed_pick_dir = (directory_ / "failed").string();
+  auto& cell = make_cell();
+  start_session(cell);
+  ASSERT_TRUE(wait_scene(SceneState::ready));
+  const PickAnswer missed = cell.get_pick();
+  ASSERT_TRUE(cell.pick_result(missed.pose.pick_id, PickOutcome::missed).ok);
+  cell.clear_of_view();
+  ASSERT_TRUE(wait_scene(SceneState::ready));
+  const PickAnswer picked = cell.get_pick();  // held: nothing kept
+  ASSERT_TRUE(cell.pick_result(picked.pose.pick_id, PickOutcome::picked).ok);
+  ASSERT_TRUE(cell.pick_result(picked.pose.pick_id, PickOutcome::dropped).ok);  // lost on the way out
+  cell.stop();                                                                  // the recording thread is done
+  std::vector<fs::path> runs(fs::directory_iterator(directory_ / "failed"), fs::directory_iterator());
+  ASSERT_EQ(runs.size(), 1u);
+  const recording::RecordingReader reader(runs[0]);
+  EXPECT_EQ(reader.info().source, "scripted");
+  ASSERT_EQ(reader.frame_names(), (std::vector<std::string>{"000000", "000001"}));
+  const recording::RecordedFrame first = reader.read_frame("000000");
+  EXPECT_EQ(first.notes.at("pick_id"), std::to_string(missed.pose.pick_id));
+  EXPECT_EQ(first.notes.at("outcome"), "missed");
+  EXPECT_EQ(first.frames.rgb.bgr.at<cv::Vec3b>(0, 0)[0], 1);  // the first capture's frame set
+  const recording::RecordedFrame second = reader.read_frame("000001");
+  EXPECT_EQ(second.notes.at("outcome"), "dropped");
+  EXPECT_EQ(second.frames.rgb.bgr.at<cv::Vec3b>(0, 0)[0], 2);
+  std::ifstream json(runs[0] / "detections" / "000000.json");
+  std::stringstream text;
+  text << json.rdbuf();
+  const auto candidates = vision::candidates_from_detection_json(text.str(), "000000.json");
+  ASSERT_EQ(candidates.size(), 2u);
+  EXPECT_NEAR(candidates[0].T_base_face.translation().x(), 0.1, 1e-6);
+}
+
+TEST_F(CellControllerTest, AFailedPickThatCannotBeKeptIsLoggedAndTheCellGoesOn) {
+  fs::create_directories(directory_);
+  std::ofstream(directory_ / "not-a-folder") << "x";
+  options_.failed_pick_dir = (directory_ / "not-a-folder").string();
+  auto& cell = make_cell();
+  start_session(cell);
+  ASSERT_TRUE(wait_scene(SceneState::ready));
+  const PickAnswer missed = cell.get_pick();
+  ASSERT_TRUE(cell.pick_result(missed.pose.pick_id, PickOutcome::missed).ok);
+  cell.clear_of_view();
+  ASSERT_TRUE(wait_scene(SceneState::ready));
+  EXPECT_EQ(cell.get_pick().kind, PickAnswer::Kind::pick);
 }
 
 TEST_F(CellControllerTest, OnlySetAsideBoxesLeftGivesNoPick) {

@@ -119,6 +119,7 @@ std::string demo_config(const DemoOptions& options, int robot_port, int vacuum_p
        << "cell:\n  vacuum_host: \"127.0.0.1\"\n  vacuum_port: " << vacuum_port << "\n"
        << "  virtual_world_file: \"" << (work / "virtual_world.json").string() << "\"\n"
        << "  handoff: {directory: \"" << (work / "handoff").string() << "\"}\n"
+       << "  failed_pick_dir: \"" << (work / "failed-picks").string() << "\"\n"
        << "  barcode: {reader: image, rule: {accept: any}}\n"
        << "sim:\n  scene: {arrangement: " << options.arrangement << ", boxes: " << options.boxes
        << ", seed: " << options.seed << ", surface: " << options.surface << "}\n"

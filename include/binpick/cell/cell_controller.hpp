@@ -22,6 +22,7 @@
 #include "binpick/cell/options.hpp"
 #include "binpick/cell/state_machine.hpp"
 #include "binpick/core/frame_source.hpp"
+#include "binpick/recording/recording.hpp"
 #include "binpick/robot/cell_port.hpp"
 #include "binpick/vision/detection.hpp"
 
@@ -49,6 +50,12 @@ struct CellStats {
   int outfeeds = 0;
   int rejects = 0;
   std::vector<double> detection_ms;  ///< every detection's total time
+};
+
+/// A detection with the frame set it ran on.
+struct Detected {
+  FrameSet frames;
+  vision::DetectionResult result;
 };
 
 class CellController final : public robot::CellPort {
@@ -84,6 +91,7 @@ class CellController final : public robot::CellPort {
     PickPose pose;
     std::int64_t offered_unix_ms = 0;
     std::optional<ScanOutcome> scan;
+    std::shared_ptr<const Detected> detected;  ///< what the pose came from, kept for cell.failed_pick_dir
   };
   struct Place {
     Eigen::Vector3d position_mm;
@@ -95,7 +103,9 @@ class CellController final : public robot::CellPort {
   bool apply(PickEvent event);
   void start_capture();
   void on_captured(std::uint64_t generation, CaptureResult capture);
-  void on_detected(std::uint64_t generation, vision::DetectionResult result);
+  void on_detected(std::uint64_t generation, vision::DetectionResult result, FrameSet frames);
+  /// Adds the failed pick's frame set and detection to cell.failed_pick_dir (on the recording thread).
+  void keep_failed_pick(const ActivePick& pick, const std::string& outcome);
   /// Starts the EMPTY / NO_PICK confirmation afresh: the scene changed, or the robot was in view.
   void forget_confirmation();
   void on_detection_failed(std::uint64_t generation, const std::string& why);
@@ -127,6 +137,7 @@ class CellController final : public robot::CellPort {
   PickState pick_ = PickState::none;
   std::uint64_t generation_ = 0;  ///< bumped when what is being captured or detected becomes stale
   std::vector<BoxCandidate> candidates_;
+  std::shared_ptr<const Detected> detected_;  ///< the detection candidates_ came from (cell.failed_pick_dir only)
   int boxes_seen_ = 0;
   double last_detection_ms_ = 0.0;
   FaultCode fault_ = FaultCode::none;
@@ -150,6 +161,9 @@ class CellController final : public robot::CellPort {
   JobThread acquisition_{"bp-acquire"};
   JobThread detection_{"bp-detect"};
   JobThread scanning_{"bp-scan"};
+  JobThread recording_{"bp-record"};
+  /// The failed picks' recording, opened at the first failure; used on the recording thread only.
+  std::unique_ptr<recording::RecordingWriter> failed_picks_;
 };
 
 }  // namespace binpick::cell

@@ -31,6 +31,8 @@ class JobThread {
   void stop();
   /// Jobs queued or running (for tests and status).
   std::size_t pending() const;
+  /// Waits until no job is queued or running, or `timeout` passes; whether it emptied.
+  bool drain(Clock::duration timeout) const;
 
  private:
   struct Entry {

@@ -77,6 +77,7 @@ struct CellOptions {
   std::string vacuum_host = "127.0.0.1";  ///< virtual cell: where the world's vacuum line service listens
   int vacuum_port = 5101;                 ///< virtual cell: its port (0 = any free port, logged)
   std::string virtual_world_file;         ///< virtual cell: the bin's state kept across restarts; empty = anew
+  std::string failed_pick_dir;            ///< each failed pick's frame set and detection kept here; empty = off
   HandoffLogOptions handoff;
   BarcodeOptions barcode;
 
@@ -113,6 +114,12 @@ struct CellOptions {
             "Virtual cell only: JSON file holding the boxes left in the bin, rewritten after every pick and read at "
             "start, so that the simulated bin survives a daemon restart as a real one would; empty: a new scene "
             "at every start.");
+    v.field("failed_pick_dir", failed_pick_dir,
+            "Folder where every missed or dropped pick leaves the frame set its pose was detected in and that "
+            "detection: one recording (recording-format.md) per daemon run, named by its UTC start, a frame per "
+            "failure (frame.yaml notes: pick id, outcome, offered pose) and detections/<frame>.json; replay it "
+            "with binpick-detect --explain. Written on a thread of its own; a write error is logged, never stops "
+            "the cell. Empty: nothing kept.");
     v.section("handoff", handoff, "The handoff log.");
     v.section("barcode", barcode, "The barcode zone.");
   }
