@@ -723,6 +723,12 @@ perception:
     # deeper shows through, the depth was lost (a glossy face saturates the ToF at its centre). 0 =
     # always refuse. [0 to 1]
     max_sunken_share: 0.03
+    # Two faces offered at one level (within stack_threshold_m of each other's plane) whose
+    # rectangles share more than this share of the smaller one cannot both be boxes: boxes of one
+    # height do not overlap. One outline took in part of a neighbour, or two regions of one top were
+    # outlined apart; which is right is not known, so both are offered only when no other face is
+    # (verdict overlapping; 1 = off). [0 to 1]
+    max_overlap: 0.3
 
 # The pick / rescan loop, the barcode zone and the handoff log.
 cell:

@@ -82,6 +82,28 @@ bool PickRanker::on_bin_wall(const Face& face) const {
   return !bin_->over_floor(in_bin, -half_min_side);
 }
 
+double PickRanker::overlap(const Face& a, const Face& b) const {
+  const Face& smaller = a.length_m * a.width_m <= b.length_m * b.width_m ? a : b;
+  const Face& larger = &smaller == &a ? b : a;
+  const Transform larger_from_smaller = larger.T_base_face.inverse() * smaller.T_base_face;
+  if (std::abs(larger_from_smaller.translation().z()) > options_.stack_threshold_m) return 0.0;
+  // A 7 x 7 grid over the smaller rectangle, at the centres of its cells.
+  constexpr int kSteps = 7;
+  int inside = 0;
+  for (int i = 0; i < kSteps; ++i) {
+    for (int j = 0; j < kSteps; ++j) {
+      const Eigen::Vector3d p =
+          larger_from_smaller * Eigen::Vector3d(smaller.length_m * ((i + 0.5) / kSteps - 0.5),
+                                                smaller.width_m * ((j + 0.5) / kSteps - 0.5), 0.0);
+      if (std::abs(p.x()) <= larger.length_m / 2.0 && std::abs(p.y()) <= larger.width_m / 2.0 &&
+          std::abs(p.z()) <= options_.stack_threshold_m) {
+        ++inside;
+      }
+    }
+  }
+  return static_cast<double>(inside) / (kSteps * kSteps);
+}
+
 RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
   RankingSummary summary;
   const double cos_tilt = std::cos(options_.max_tilt_deg * kDegToRad);
@@ -94,6 +116,7 @@ RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
     BoxCandidate candidate;
     double height;
     bool leaning;
+    std::size_t face;  ///< index into `faces`
   };
   const double cos_level = std::cos(options_.level_first_deg * kDegToRad);
   std::vector<Ranked> ranked;
@@ -206,7 +229,23 @@ RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
     candidate.layer = 0;
     candidate.mask_rgb_polygon = face.mask_rgb_polygon;
     const bool leaning = options_.level_first_deg > 0.0 && normal.z() < cos_level;
-    (hidden ? last_resort : ranked).push_back({std::move(candidate), centre.z(), leaning});
+    (hidden ? last_resort : ranked).push_back({std::move(candidate), centre.z(), leaning, k});
+  }
+  // Boxes of one height do not overlap: of two offered faces that do, one is wrong, and which is not known.
+  std::vector<bool> overlapping(ranked.size(), false);
+  for (std::size_t i = 0; i < ranked.size(); ++i) {
+    for (std::size_t j = i + 1; j < ranked.size(); ++j) {
+      if (overlap(faces[ranked[i].face], faces[ranked[j].face]) > options_.max_overlap) {
+        overlapping[i] = overlapping[j] = true;
+      }
+    }
+  }
+  for (std::size_t i = ranked.size(); i-- > 0;) {
+    if (!overlapping[i]) continue;
+    ++summary.rejected["overlapping"];
+    summary.verdicts[ranked[i].face] = "overlapping";
+    last_resort.push_back(std::move(ranked[i]));
+    ranked.erase(ranked.begin() + static_cast<std::ptrdiff_t>(i));
   }
   // A face against higher surfaces may be the visible part of a box under another one; it is
   // offered only when nothing else is, so that the bin is still emptied when it is not.

@@ -194,6 +194,27 @@ TEST(PickRanker, AFaceGoingOnUnderAHigherSurfaceIsOfferedOnlyWhenNothingElseIs) 
   EXPECT_EQ(PickRanker(off, bin()).rank({continues, beside_tall}).candidates.size(), 2u);
 }
 
+TEST(PickRanker, TwoOverlappingFacesAtOneLevelAreOfferedOnlyWhenNothingElseIs) {
+  // A 131 x 84 mm outline and an 88 x 60 mm one inside it, both at 5 cm: one is wrong.
+  const Face large = face(-0.02, 0.0, 0.05, 0.131, 0.084);
+  const Face small = face(0.03, -0.02, 0.05, 0.088, 0.060);
+  const Face elsewhere = face(0.15, 0.10, 0.03, 0.12, 0.08);
+  const Face above = face(0.03, -0.02, 0.12, 0.088, 0.060);  // a box on a box: another level
+  const PickRanker ranker(RankingOptions{}, bin());
+  const RankingSummary s = ranker.rank({large, small, elsewhere});
+  EXPECT_EQ(s.verdicts, (std::vector<std::string>{"overlapping", "overlapping", "offered"}));
+  ASSERT_EQ(s.candidates.size(), 1u);
+  EXPECT_NEAR(s.candidates[0].T_base_face.translation().x(), 0.15, 1e-9);
+  EXPECT_EQ(ranker.rank({large, small}).candidates.size(), 2u);  // alone, both are offered
+  EXPECT_EQ(ranker.rank({large, above, elsewhere}).rejected.count("overlapping"), 0u);
+  // Side by side, touching: no overlap.
+  const Face beside = face(-0.02 + 0.131 / 2 + 0.045, 0.0, 0.05, 0.088, 0.060);
+  EXPECT_EQ(ranker.rank({large, beside}).rejected.count("overlapping"), 0u);
+  RankingOptions off;
+  off.max_overlap = 1.0;
+  EXPECT_EQ(PickRanker(off, bin()).rank({large, small, elsewhere}).candidates.size(), 3u);
+}
+
 TEST(PickRanker, AGlossyFaceWithoutDepthAtItsCentreIsNotARing) {
   Face glossy = face(0.0, 0.0, 0.25, 0.2, 0.2);
   std::erase_if(glossy.support, [](const Eigen::Vector3f& p) { return p.head<2>().norm() < 0.06f; });

@@ -39,6 +39,7 @@ struct RankingOptions {
   double max_fold_deg = 20.0;          ///< a face whose parts' planes differ more is two faces (a box's ridge)
   double max_raised_share = 0.08;      ///< a face with more of its points well above it carries something
   double max_sunken_share = 0.03;      ///< an image-outlined face with fewer points below it lost its depth, no hole
+  double max_overlap = 0.3;            ///< two level faces sharing more of the smaller one are not both boxes
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -124,6 +125,12 @@ struct RankingOptions {
             "its plane is not refused as hollow where depth is missing under the cup: nothing deeper shows "
             "through, the depth was lost (a glossy face saturates the ToF at its centre). 0 = always refuse.",
             schema::range(0.0, 1.0));
+    v.field("max_overlap", max_overlap,
+            "Two faces offered at one level (within stack_threshold_m of each other's plane) whose rectangles share "
+            "more than this share of the smaller one cannot both be boxes: boxes of one height do not overlap. One "
+            "outline took in part of a neighbour, or two regions of one top were outlined apart; which is right is "
+            "not known, so both are offered only when no other face is (verdict overlapping; 1 = off).",
+            schema::range(0.0, 1.0));
   }
 };
 
@@ -154,6 +161,9 @@ class PickRanker {
   bool leans_on(const Face& other, const Face& face) const;
   /// True when the face was measured under the cup (not a ring or an L with a hole at its centre).
   bool cup_lands_on_surface(const Face& face) const;
+  /// The share of the smaller face's rectangle inside the other's, when both lie within stack_threshold_m of
+  /// each other's plane (0 otherwise).
+  double overlap(const Face& a, const Face& b) const;
 
   RankingOptions options_;
   std::optional<BinGeometry> bin_;
