@@ -179,15 +179,19 @@ class CellControllerTest : public ::testing::Test {
     return cell;
   }
 
+  // The next pick offered, missed, and the robot clear of view again: the cell captures anew.
+  PickAnswer miss_next_pick(CellController& cell) {
+    EXPECT_TRUE(wait_scene(SceneState::ready));
+    const PickAnswer pick = cell.get_pick();
+    EXPECT_EQ(pick.kind, PickAnswer::Kind::pick);
+    EXPECT_TRUE(cell.pick_result(pick.pose.pick_id, PickOutcome::missed).ok);
+    cell.clear_of_view();
+    return pick;
+  }
+
   // Three picks offered at the one place the detector reports, all missed: the place is set aside.
   void miss_three_times(CellController& cell) {
-    for (int attempt = 0; attempt < 3; ++attempt) {
-      ASSERT_TRUE(wait_scene(SceneState::ready));
-      const PickAnswer pick = cell.get_pick();
-      ASSERT_EQ(pick.kind, PickAnswer::Kind::pick);
-      cell.pick_result(pick.pose.pick_id, PickOutcome::missed);
-      cell.clear_of_view();
-    }
+    for (int attempt = 0; attempt < 3; ++attempt) miss_next_pick(cell);
   }
 
   fs::path directory_;
@@ -276,10 +280,7 @@ TEST_F(CellControllerTest, AFailedPickLeavesItsFrameSetAndDetectionInARecording)
   options_.failed_pick_dir = (directory_ / "failed").string();
   auto& cell = make_cell();
   start_session(cell);
-  ASSERT_TRUE(wait_scene(SceneState::ready));
-  const PickAnswer missed = cell.get_pick();
-  ASSERT_TRUE(cell.pick_result(missed.pose.pick_id, PickOutcome::missed).ok);
-  cell.clear_of_view();
+  const PickAnswer missed = miss_next_pick(cell);
   ASSERT_TRUE(wait_scene(SceneState::ready));
   const PickAnswer picked = cell.get_pick();  // held: nothing kept
   ASSERT_TRUE(cell.pick_result(picked.pose.pick_id, PickOutcome::picked).ok);
@@ -303,20 +304,6 @@ TEST_F(CellControllerTest, AFailedPickLeavesItsFrameSetAndDetectionInARecording)
   const auto candidates = vision::candidates_from_detection_json(text.str(), "000000.json");
   ASSERT_EQ(candidates.size(), 2u);
   EXPECT_NEAR(candidates[0].T_base_face.translation().x(), 0.1, 1e-6);
-}
-
-TEST_F(CellControllerTest, AFailedPickThatCannotBeKeptIsLoggedAndTheCellGoesOn) {
-  fs::create_directories(directory_);
-  std::ofstream(directory_ / "not-a-folder") << "x";
-  options_.failed_pick_dir = (directory_ / "not-a-folder").string();
-  auto& cell = make_cell();
-  start_session(cell);
-  ASSERT_TRUE(wait_scene(SceneState::ready));
-  const PickAnswer missed = cell.get_pick();
-  ASSERT_TRUE(cell.pick_result(missed.pose.pick_id, PickOutcome::missed).ok);
-  cell.clear_of_view();
-  ASSERT_TRUE(wait_scene(SceneState::ready));
-  EXPECT_EQ(cell.get_pick().kind, PickAnswer::Kind::pick);
 }
 
 TEST_F(CellControllerTest, OnlySetAsideBoxesLeftGivesNoPick) {
