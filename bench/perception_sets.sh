@@ -32,7 +32,7 @@ out=$1; shift
 # name: binpick-sim flags; first seed; last seed. Seeds 301-316 were held out
 # until the eleventh session and have been tuned on since; 501 and up were
 # first rendered in the twelfth session to check the changes made on them, and
-# tuned on later in it; 601 and up checked those.
+# tuned on later in it; 601 and up checked those, 701 and up the last of them.
 declare -A flags=(
   [cluttered]="--scene cluttered --frames 2"
   [adjacent]="--scene adjacent --frames 2"
@@ -46,15 +46,16 @@ declare -A flags=(
   [fresh-cluttered]="--scene cluttered --frames 1"
   [fresh-adjacent]="--scene adjacent --frames 1"
   [fresh2-cluttered]="--scene cluttered --frames 1"
+  [fresh3-cluttered]="--scene cluttered --frames 1"
 )
 declare -A seeds=(
   [cluttered]="11 13" [adjacent]="11 21" [adjacent-avg4]="11 21"
   [heldout-cluttered]="301 316" [heldout-adjacent]="301 306" [heldout-stacked]="301 306"
   [tilted]="401 424" [noise-1.5]="301 316" [noise-2]="301 316"
-  [fresh-cluttered]="501 532" [fresh-adjacent]="501 516" [fresh2-cluttered]="601 632"
+  [fresh-cluttered]="501 532" [fresh-adjacent]="501 516" [fresh2-cluttered]="601 632" [fresh3-cluttered]="701 732"
 )
 order=(cluttered adjacent adjacent-avg4 heldout-cluttered heldout-adjacent heldout-stacked tilted noise-1.5 noise-2
-  fresh-cluttered fresh-adjacent fresh2-cluttered)
+  fresh-cluttered fresh-adjacent fresh2-cluttered fresh3-cluttered)
 sets=("$@")
 [[ ${#sets[@]} -eq 0 ]] && sets=("${order[@]}")
 for set in "${sets[@]}"; do

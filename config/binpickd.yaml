@@ -709,6 +709,11 @@ perception:
     # parts of boxes under others measured 0.18-0.24; free tops reaching past a side against a
     # leaning box's face (tilted scenes) 0.19-0.24 too. [0 to 1]
     continued_border: 0.18
+    # A face whose own level goes on past a side mostly against higher surfaces for more than this
+    # length (m), whatever share of its outline is against them, likely goes on under them too
+    # (verdict continues_under; 1 = off). Free tops measured up to 15 mm there, parts of boxes under
+    # others up to 34 mm. [0 to 1]
+    continued_alone_m: 0.016
     # A face tilted at least level_first_deg that rises towards a lower face and has points above
     # that face's plane within this distance of its outline leans on its box: the lower face is
     # covered. The lower face's outline stops where the leaning box hides it, short of the box's

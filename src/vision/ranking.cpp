@@ -209,7 +209,8 @@ RankingSummary PickRanker::rank(const std::vector<Face>& faces) const {
       }
     }
     const bool continues_under =
-        face.higher_border > options_.continued_border && face.continued_side_m > options_.max_continued_m;
+        (face.higher_border > options_.continued_border && face.continued_side_m > options_.max_continued_m) ||
+        face.continued_side_m > options_.continued_alone_m;
     const bool hidden = face.higher_border > options_.max_higher_border ||
                         face.hidden_share > options_.max_hidden_share || continues_under;
     if (face.higher_border > options_.max_higher_border) {

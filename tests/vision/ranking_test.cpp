@@ -181,16 +181,20 @@ TEST(PickRanker, AFaceGoingOnUnderAHigherSurfaceIsOfferedOnlyWhenNothingElseIs) 
   Face beside_tall = face(0.15, 0.0, 0.02, 0.12, 0.08);
   beside_tall.higher_border = 0.23;
   beside_tall.continued_side_m = 0.005;  // one sample: noise at a corner
-  Face touching_level = face(0.0, 0.1, 0.02, 0.12, 0.08);
-  touching_level.higher_border = 0.10;  // a neighbour of its own height, little higher around it
-  touching_level.continued_side_m = 0.03;
+  Face little_higher = face(0.0, 0.1, 0.02, 0.12, 0.08);
+  little_higher.higher_border = 0.10;      // a short side against a higher box
+  little_higher.continued_side_m = 0.012;  // and its level going on a little past it
+  Face far_past = face(0.0, -0.1, 0.02, 0.12, 0.08);
+  far_past.higher_border = 0.10;
+  far_past.continued_side_m = 0.03;  // going on 3 cm past it: enough on its own
   const PickRanker ranker(RankingOptions{}, bin());
-  const RankingSummary s = ranker.rank({continues, beside_tall, touching_level});
-  EXPECT_EQ(s.verdicts, (std::vector<std::string>{"continues_under", "offered", "offered"}));
+  const RankingSummary s = ranker.rank({continues, beside_tall, little_higher, far_past});
+  EXPECT_EQ(s.verdicts, (std::vector<std::string>{"continues_under", "offered", "offered", "continues_under"}));
   EXPECT_EQ(s.candidates.size(), 2u);
   EXPECT_EQ(ranker.rank({continues}).candidates.size(), 1u);
   RankingOptions off;
   off.max_continued_m = 1.0;
+  off.continued_alone_m = 1.0;
   EXPECT_EQ(PickRanker(off, bin()).rank({continues, beside_tall}).candidates.size(), 2u);
 }
 

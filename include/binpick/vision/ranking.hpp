@@ -35,6 +35,7 @@ struct RankingOptions {
   double max_hidden_share = 0.22;      ///< a face higher neighbours may hide more of is likely a part of a box
   double max_continued_m = 0.008;      ///< a face whose level goes on this far past a side against higher ones
   double continued_border = 0.18;      ///< and with more of its outline against them may go on under them
+  double continued_alone_m = 0.016;    ///< going on this far past such a side is enough on its own
   double lean_reach_m = 0.025;         ///< a leaning face rising to within this of a face's outline leans on it
   double max_fold_deg = 20.0;          ///< a face whose parts' planes differ more is two faces (a box's ridge)
   double max_raised_share = 0.08;      ///< a face with more of its points well above it carries something
@@ -108,6 +109,12 @@ struct RankingOptions {
             "The share of the outline against higher surfaces above which max_continued_m applies. Visible parts "
             "of boxes under others measured 0.18-0.24; free tops reaching past a side against a leaning box's face "
             "(tilted scenes) 0.19-0.24 too.",
+            schema::range(0.0, 1.0));
+    v.field("continued_alone_m", continued_alone_m,
+            "A face whose own level goes on past a side mostly against higher surfaces for more than this length "
+            "(m), whatever share of its outline is against them, likely goes on under them too (verdict "
+            "continues_under; 1 = off). Free tops measured up to 15 mm there, parts of boxes under others up to "
+            "34 mm.",
             schema::range(0.0, 1.0));
     v.field("lean_reach_m", lean_reach_m,
             "A face tilted at least level_first_deg that rises towards a lower face and has points above that "
