@@ -290,7 +290,6 @@ void EdgeFitter::read_border(Face& face, const OrganizedCloud& cloud) const {
   const double half_l = face.length_m / 2.0 + options_.border_offset_m;
   const double half_w = face.width_m / 2.0 + options_.border_offset_m;
   constexpr double kSpacing = 0.005;
-  int seen = 0, higher = 0;
   // Per side: samples read, higher ones, and the outline length where the face's own level goes on.
   struct Side {
     int seen = 0;
@@ -298,13 +297,12 @@ void EdgeFitter::read_border(Face& face, const OrganizedCloud& cloud) const {
     double level_m = 0.0;
   };
   std::array<Side, 4> sides{};
-  Side* side = nullptr;
   double hidden_m2 = 0.0;
   std::optional<Transform> bin_from_base;
   if (calibration_.bin) bin_from_base = calibration_.bin->T_base_bin.inverse();
-  // (u, v) on the face's axes, just outside the side whose outward direction is `outward`; `step` is the
-  // length of outline the sample stands for.
-  const auto sample = [&](double u, double v, const Eigen::Vector3d& outward, double step) {
+  // (u, v) on the face's axes, just outside the side counted in `side`, whose outward direction is
+  // `outward`; `step` is the length of outline the sample stands for.
+  const auto sample = [&](Side& side, double u, double v, const Eigen::Vector3d& outward, double step) {
     const Eigen::Vector3d p = centre + axes.col(0) * u + axes.col(1) * v;
     if (bin_from_base) {
       // Beyond the inner walls is the wall itself: higher, but nothing that hides the face.
@@ -314,9 +312,8 @@ void EdgeFitter::read_border(Face& face, const OrganizedCloud& cloud) const {
     if (!index) return;
     const double rise = up.dot(cloud.points[*index].cast<double>() - centre);
     if (rise <= options_.border_height_m) {
-      ++seen;
-      ++side->seen;
-      if (rise >= -options_.border_height_m) side->level_m += step;
+      ++side.seen;
+      if (rise >= -options_.border_height_m) side.level_m += step;
       return;
     }
     // The edge of the higher surface that ends the sensor's view of the face lies rise x the ray's slope
@@ -336,26 +333,25 @@ void EdgeFitter::read_border(Face& face, const OrganizedCloud& cloud) const {
           depth_pixel(cloud, lifted + towards_hit.normalized() * options_.border_reach_m);
       if (!above || up.dot(cloud.points[*above].cast<double>() - centre) <= rise - options_.border_height_m) return;
     }
-    ++higher;
-    ++seen;
-    ++side->seen;
-    ++side->higher;
+    ++side.seen;
+    ++side.higher;
   };
   const int along_l = std::max(2, static_cast<int>(2.0 * half_l / kSpacing));
   const int along_w = std::max(2, static_cast<int>(2.0 * half_w / kSpacing));
   for (int k = 0; k <= along_l; ++k) {
     const double u = -half_l + 2.0 * half_l * k / along_l;
-    side = &sides[0];
-    sample(u, half_w, axes.col(1), 2.0 * half_l / (along_l + 1));
-    side = &sides[1];
-    sample(u, -half_w, -axes.col(1), 2.0 * half_l / (along_l + 1));
+    sample(sides[0], u, half_w, axes.col(1), 2.0 * half_l / (along_l + 1));
+    sample(sides[1], u, -half_w, -axes.col(1), 2.0 * half_l / (along_l + 1));
   }
   for (int k = 0; k <= along_w; ++k) {
     const double v = -half_w + 2.0 * half_w * k / along_w;
-    side = &sides[2];
-    sample(half_l, v, axes.col(0), 2.0 * half_w / (along_w + 1));
-    side = &sides[3];
-    sample(-half_l, v, -axes.col(0), 2.0 * half_w / (along_w + 1));
+    sample(sides[2], half_l, v, axes.col(0), 2.0 * half_w / (along_w + 1));
+    sample(sides[3], -half_l, v, -axes.col(0), 2.0 * half_w / (along_w + 1));
+  }
+  int seen = 0, higher = 0;
+  for (const Side& s : sides) {
+    seen += s.seen;
+    higher += s.higher;
   }
   face.higher_border = seen > 0 ? static_cast<double>(higher) / seen : 0.0;
   // The visible part of a box under another one ends where the upper box's side crosses it, rarely
