@@ -160,12 +160,14 @@ int main(int argc, char** argv) {
                 summary.rank0_failures);
     if (!totals.empty())
       std::printf("median detection time %.1f ms (%s profile)\n", median_ms, configuration.perception.profile.c_str());
-    std::printf("%s\n", stats_line("all", summary.overall, summary.pickable).c_str());
     // Every surface with a pickable box, found or not, so a surface whose boxes were all missed shows.
-    for (const auto& [surface, pickable] : summary.pickable_by_surface) {
+    const auto found_on = [&summary](const std::string& surface) {
       const auto found = summary.by_surface.find(surface);
-      const vision::ErrorStats stats = found == summary.by_surface.end() ? vision::ErrorStats{} : found->second;
-      std::printf("%s\n", stats_line(surface, stats, pickable).c_str());
+      return found == summary.by_surface.end() ? vision::ErrorStats{} : found->second;
+    };
+    std::printf("%s\n", stats_line("all", summary.overall, summary.pickable).c_str());
+    for (const auto& [surface, pickable] : summary.pickable_by_surface) {
+      std::printf("%s\n", stats_line(surface, found_on(surface), pickable).c_str());
     }
     if (!json_path.empty()) {
       nlohmann::ordered_json out;
@@ -178,9 +180,7 @@ int main(int argc, char** argv) {
       if (!totals.empty()) out["median_ms"] = median_ms;
       out["overall"] = stats_json(summary.overall);
       for (const auto& [surface, pickable] : summary.pickable_by_surface) {
-        const auto found = summary.by_surface.find(surface);
-        out["by_surface"][surface] =
-            stats_json(found == summary.by_surface.end() ? vision::ErrorStats{} : found->second);
+        out["by_surface"][surface] = stats_json(found_on(surface));
         out["by_surface"][surface]["pickable"] = pickable;
       }
       std::ofstream(json_path) << out.dump(2) << '\n';
