@@ -298,6 +298,12 @@ perception:
       # Of 8 directions around the patch, how many the face's margin must cover (margin_probe_px).
       # [1 to 8]
       min_margin_sectors: 2
+      # A level the patch runs round (most of its rim pixels on it inside the patch's convex hull)
+      # is a box lying on the glossy face, or a matte label on it: the face is filled at the lower
+      # level of the rim outside the patch instead where, for this share of that level's pixels, the
+      # depth drops margin_probe_px further out (the face's own margin). A label on a face saturated
+      # to its edges has the floor or a lower box outside, which goes on. [0 to 1]
+      enclosed_margin_share: 0.5
     # Edge-preserving depth smoothing.
     smoothing:
       # Smooth the depth image before normals and planes.

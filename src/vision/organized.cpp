@@ -267,6 +267,52 @@ bool own_margin(const cv::Mat& depth_m, const CameraIntrinsics& intrinsics, cons
   return static_cast<double>(dropping) >= min_share * static_cast<double>(level.members);
 }
 
+/// Which rim pixels lie inside the patch's convex hull by more than a pixel and a half (the
+/// staircase of a digitised straight edge stays within that): the patch runs round them.
+std::vector<bool> enclosed_by_patch(const std::vector<RimPixel>& rim, const cv::Mat& inside, cv::Point origin) {
+  std::vector<cv::Point> pixels, hull;
+  cv::findNonZero(inside, pixels);
+  std::vector<bool> enclosed(rim.size(), false);
+  if (pixels.size() < 3) return enclosed;
+  cv::convexHull(pixels, hull);
+  constexpr double kInsidePx = 1.5;
+  for (std::size_t k = 0; k < rim.size(); ++k) {
+    const cv::Point2f at(static_cast<float>(rim[k].pixel.x - origin.x), static_cast<float>(rim[k].pixel.y - origin.y));
+    enclosed[k] = cv::pointPolygonTest(hull, at, true) >= kInsidePx;
+  }
+  return enclosed;
+}
+
+/// A level the patch runs round (most of its rim pixels on it inside the patch's convex hull) is
+/// something lying on the glossy face, or a matte label on it. Where the rim outside the patch holds
+/// a lower level that is the face's own margin (the depth drops just beyond it), the face lies
+/// there; otherwise `level` stands (a label on a face saturated out to its edges).
+double level_round_enclosed(const cv::Mat& depth_m, const CameraIntrinsics& intrinsics,
+                            const SaturationFillOptions& options, const std::vector<RimPixel>& rim,
+                            const cv::Mat& inside, cv::Point origin, const RimPlane& face, double level,
+                            const cv::Point2d& centre, double window_m) {
+  const std::vector<bool> enclosed = enclosed_by_patch(rim, inside, origin);
+  int on_level = 0, enclosed_on_level = 0;
+  std::vector<RimPixel> outer;
+  for (std::size_t k = 0; k < rim.size(); ++k) {
+    if (std::abs(face.along[k] - level) <= window_m) {
+      ++on_level;
+      if (enclosed[k]) ++enclosed_on_level;
+    } else if (!enclosed[k] && face.along[k] > level + window_m) {
+      outer.push_back(rim[k]);
+    }
+  }
+  if (2 * enclosed_on_level <= on_level || outer.size() < 4) return level;
+  const RimPlane below = fit_rim(outer, face.normal, options.rim_tolerance_m);
+  const std::optional<RimLevel> margin = nearest_rim_level(outer, below, window_m);
+  if (margin && sectors_covered(outer, margin->on_level) >= options.min_margin_sectors &&
+      own_margin(depth_m, intrinsics, outer, face.normal, *margin, centre, window_m, options.margin_probe_px,
+                 options.enclosed_margin_share)) {
+    return margin->level;
+  }
+  return level;
+}
+
 }  // namespace
 
 int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
@@ -342,6 +388,8 @@ int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
           face.distance = nearest->level;
         }
       }
+      face.distance = level_round_enclosed(depth_m, intrinsics_, options_, rim, inside, box.tl(), face, face.distance,
+                                           centre, level_window_m);
     }
     for (int v = 0; v < box.height; ++v) {
       for (int u = 0; u < box.width; ++u) {

@@ -120,6 +120,43 @@ TEST(SaturationFiller, AHigherNeighbourBesideAGlossyTopIsNotItsMargin) {
   EXPECT_NEAR(frame.depth.at<float>(20, 22), 1.02f, 0.006f);
 }
 
+TEST(SaturationFiller, AGlossyTopSaturatedRoundABoxLyingOnItIsFilledAtItsMargin) {
+  // A glossy top 1.05 m away saturates but for a two-pixel margin, with the floor beyond, and round
+  // a box lying on its middle 50 mm higher: the box's edge is the rim's nearest level, all round
+  // the patch's centre, but inside the patch; outside it the margin holds the top's level.
+  const cv::Rect top(14, 8, 32, 24), on_it(24, 14, 12, 12);
+  Frame frame(top, cv::Rect(16, 10, 28, 20));
+  frame.depth(top).setTo(1.05f);
+  frame.depth(on_it).setTo(1.0f);
+  frame.amplitude(on_it).setTo(400);
+  frame.saturated = cv::Rect();  // the upper box reads; the ring round it does not
+  frame.add_noise(13, 0.003);
+  frame.depth.setTo(0.0f, frame.amplitude > 1000);
+  cv::Mat round_box = frame.depth.clone();
+  EXPECT_EQ(filler().fill(frame.depth, frame.amplitude), 28 * 20 - 12 * 12);
+  EXPECT_NEAR(frame.depth.at<float>(12, 20), 1.05f, 0.004f);
+  EXPECT_NEAR(frame.depth.at<float>(27, 40), 1.05f, 0.004f);
+  // Read as a margin only by the plain share, the upper box's level is filled in.
+  SaturationFillOptions plain;
+  plain.enclosed_margin_share = 1.01;
+  EXPECT_EQ(filler(plain).fill(round_box, frame.amplitude), 28 * 20 - 12 * 12);
+  EXPECT_NEAR(round_box.at<float>(12, 20), 1.0f, 0.004f);
+}
+
+TEST(SaturationFiller, AGlossyTopSaturatedToItsEdgesRoundALabelIsFilledAtTheLabel) {
+  // The same top 1.0 m away saturates out to its edges but for a matte label: outside the patch is
+  // the floor, which goes on, so the label's level, inside the patch, is the top's.
+  const cv::Rect top(14, 8, 32, 24), label(22, 12, 16, 14);
+  Frame frame(top, top);
+  frame.depth(label).setTo(1.0f);
+  frame.amplitude(label).setTo(400);
+  frame.saturated = cv::Rect();  // the label reads; the top round it does not
+  frame.add_noise(17, 0.003);
+  frame.depth.setTo(0.0f, frame.amplitude > 1000);
+  EXPECT_EQ(filler().fill(frame.depth, frame.amplitude), 32 * 24 - 16 * 14);
+  EXPECT_NEAR(frame.depth.at<float>(10, 16), 1.0f, 0.004f);
+}
+
 TEST(SaturationFiller, APatchBesideAHigherFaceOnOneSideIsLeftAlone) {
   // A patch on the floor beside a box: the nearest rim pixels are the box's edge, on one side only.
   // Filling from them would raise a phantom face over the floor; the patch is left to the hole filler.

@@ -134,8 +134,9 @@ struct SaturationFillOptions {
   double max_rms_m = 0.015;   ///< the face's rim must lie this near its plane (a single frame's noise is ~1 cm)
   bool nearest_level = true;  ///< fill at the rim's nearest level, not its median (a small face on a box)
   int margin_probe_px = 3;    ///< a nearest level on fewer sides is the face's margin if the depth drops this far out
-  double min_margin_share = 0.8;  ///< share of that level's rim pixels beyond which the depth must drop
-  int min_margin_sectors = 2;     ///< of 8 directions, how many the margin must cover
+  double min_margin_share = 0.8;       ///< share of that level's rim pixels beyond which the depth must drop
+  int min_margin_sectors = 2;          ///< of 8 directions, how many the margin must cover
+  double enclosed_margin_share = 0.5;  ///< the same share for a margin outside a patch round a box lying on it
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -177,6 +178,13 @@ struct SaturationFillOptions {
     v.field("min_margin_sectors", min_margin_sectors,
             "Of 8 directions around the patch, how many the face's margin must cover (margin_probe_px).",
             schema::range(1, 8));
+    v.field("enclosed_margin_share", enclosed_margin_share,
+            "A level the patch runs round (most of its rim pixels on it inside the patch's convex hull) is a box "
+            "lying on the glossy face, or a matte label on it: the face is filled at the lower level of the rim "
+            "outside the patch instead where, for this share of that level's pixels, the depth drops "
+            "margin_probe_px further out (the face's own margin). A label on a face saturated to its edges has "
+            "the floor or a lower box outside, which goes on.",
+            schema::range(0.0, 1.0));
   }
 };
 
