@@ -32,7 +32,9 @@ out=$1; shift
 # name: binpick-sim flags; first seed; last seed. Seeds 301-316 were held out
 # until the eleventh session and have been tuned on since; 501 and up were
 # first rendered in the twelfth session to check the changes made on them, and
-# tuned on later in it; 601 and up checked those, 701 and up the last of them.
+# tuned on later in it; 601 and up checked those, 701 and up the last of them;
+# 801 and up were first rendered in the thirteenth session, to check its changes,
+# and tuned on in the fourteenth; 901 and up checked the fourteenth's.
 declare -A flags=(
   [cluttered]="--scene cluttered --frames 2"
   [adjacent]="--scene adjacent --frames 2"
@@ -47,15 +49,22 @@ declare -A flags=(
   [fresh-adjacent]="--scene adjacent --frames 1"
   [fresh2-cluttered]="--scene cluttered --frames 1"
   [fresh3-cluttered]="--scene cluttered --frames 1"
+  [fresh4-cluttered]="--scene cluttered --frames 1"
+  [fresh4-adjacent]="--scene adjacent --frames 1"
+  [fresh5-cluttered]="--scene cluttered --frames 1"
+  [fresh5-adjacent]="--scene adjacent --frames 1"
 )
 declare -A seeds=(
   [cluttered]="11 13" [adjacent]="11 21" [adjacent-avg4]="11 21"
   [heldout-cluttered]="301 316" [heldout-adjacent]="301 306" [heldout-stacked]="301 306"
   [tilted]="401 424" [noise-1.5]="301 316" [noise-2]="301 316"
   [fresh-cluttered]="501 532" [fresh-adjacent]="501 516" [fresh2-cluttered]="601 632" [fresh3-cluttered]="701 732"
+  [fresh4-cluttered]="801 832" [fresh4-adjacent]="801 816"
+  [fresh5-cluttered]="901 932" [fresh5-adjacent]="901 916"
 )
 order=(cluttered adjacent adjacent-avg4 heldout-cluttered heldout-adjacent heldout-stacked tilted noise-1.5 noise-2
-  fresh-cluttered fresh-adjacent fresh2-cluttered fresh3-cluttered)
+  fresh-cluttered fresh-adjacent fresh2-cluttered fresh3-cluttered fresh4-cluttered fresh4-adjacent
+  fresh5-cluttered fresh5-adjacent)
 sets=("$@")
 [[ ${#sets[@]} -eq 0 ]] && sets=("${order[@]}")
 for set in "${sets[@]}"; do
