@@ -487,6 +487,16 @@ perception:
       # barcode or a print pattern, not in the gap between two boxes (which has a few: into the gap
       # and out of it), and is not cut. [0 to 1000]
       max_pattern_changes: 8
+      # A seam candidate seen on at least this share of the lines across the face may have up to
+      # full_span_changes strong changes near it: the seam between two printed boxes runs across the
+      # whole face with the print of both boxes beside it, where a print line on one box stops short
+      # of some lines. [0.1 to 1]
+      full_span_share: 0.9
+      # Most strong grey changes (median line) near a seam candidate seen on full_span_share of the
+      # lines with changes on both sides of it beyond its own (the print of two boxes; the last bar
+      # of a barcode or a print pattern has them on one side). The bars of a barcode have twenty and
+      # more. [0 to 1000]
+      full_span_changes: 12
       # A colour line (min_colour_valley) is a seam on a sample line only where the face's depth
       # points lie this far on both sides of it (m, about a ToF pixel; 0 = not checked): the edge of
       # a higher box lying over the face, its side seen as a band, has the face on one side only. [0

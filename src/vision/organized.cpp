@@ -1152,14 +1152,21 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
   const int window = static_cast<int>(std::lround(options_.pattern_window_m / kStep));
   // Each sample's count of strong changes within the window, once for all slopes.
   std::vector<int> pattern(samples);
+  std::vector<int> on_both_sides(samples);
   for (int line = 0; line < kLines; ++line) {
     const int* count = &changes[static_cast<std::size_t>(line * (steps + 1))];
     for (int at = 0; at < steps; ++at) {
       pattern[static_cast<std::size_t>(line * steps + at)] =
           count[std::min(steps, at + window + 1)] - count[std::max(0, at - window)];
+      // Of those beyond the seam's sides (past its own), the fewer on one side: the print of two boxes
+      // lies on both sides of the seam between them, the bars of a barcode on one side of its last.
+      const int before = count[std::max(0, at - offset)] - count[std::max(0, at - window)];
+      const int after = count[std::min(steps, at + window + 1)] - count[std::min(steps, at + offset)];
+      on_both_sides[static_cast<std::size_t>(line * steps + at)] = std::min(before, after);
     }
   }
   std::array<int, kLines> near_changes{};
+  std::array<int, kLines> near_both_sides{};
   bool found = false;
   strength = 0.0;
   std::array<int, kLines> shift{};
@@ -1178,6 +1185,7 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
         const double valley = valleys[i];
         if (valley != not_a_valley) {
           near_changes[static_cast<std::size_t>(seen)] = pattern[i];
+          near_both_sides[static_cast<std::size_t>(seen)] = on_both_sides[i];
           ++seen;
           depth_sum += valley;
         }
@@ -1186,7 +1194,13 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
       // The median line's count of strong changes near the seam.
       const auto middle = near_changes.begin() + seen / 2;
       std::nth_element(near_changes.begin(), middle, near_changes.begin() + seen);
-      if (*middle > options_.max_pattern_changes) continue;
+      int most_changes = options_.max_pattern_changes;
+      if (*middle > most_changes && seen >= options_.full_span_share * kLines) {
+        const auto both_middle = near_both_sides.begin() + seen / 2;
+        std::nth_element(near_both_sides.begin(), both_middle, near_both_sides.begin() + seen);
+        if (*both_middle > 0) most_changes = options_.full_span_changes;
+      }
+      if (*middle > most_changes) continue;
       strength = depth_sum / seen;
       position = -along / 2.0 + (k + 0.5) * kStep;
       found = true;

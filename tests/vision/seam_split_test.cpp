@@ -3,6 +3,7 @@
 // outline) cross the seam a few degrees obliquely or dark print hides part of
 // it, and not along the bars of a barcode printed across one box; a line of
 // another hue as bright as the boxes is a seam too, a band's edge is not.
+#include <array>
 #include <cmath>
 
 #include "synthetic_scene.hpp"
@@ -191,6 +192,46 @@ cv::Scalar other_hue_as_bright(const Scene& scene, const Face& face, double shif
   EXPECT_GE(box[2], shift) << "the box's red leaves no room for the shift";
   EXPECT_LE(box[0] + shift, 255.0) << "the box's blue leaves no room for the shift";
   return {box[0] + shift, static_cast<double>(box[1]), box[2] - shift};
+}
+
+/// Print as a carton carries it: dark bars 1.5 mm wide every `period` (m) along the face's x over
+/// [from, to), none within `clear` of x = 0, across the middle half of the face's width: seen on fewer
+/// sample lines than a seam must be, but on most of them.
+void paint_print(Scene& scene, const Face& face, double from, double to, double period, double clear) {
+  constexpr double kBar = 0.0015;
+  std::vector<std::pair<double, double>> bars;
+  for (double at = from; at + kBar <= to; at += period) {
+    if (at + kBar <= -clear || at >= clear) bars.emplace_back(at, kBar);
+  }
+  paint_bars(scene, face, bars, {-0.25, 0.25});
+}
+
+TEST(SeamSplit, TheSeamBetweenTwoPrintedBoxesIsCutAcrossTheirPrint) {
+  // Bars every 6 mm over both boxes, none within 4.5 mm of the seam (where its sides are read): two
+  // or so on each side within 15 mm of it on every sample line, more strong changes than a seam may
+  // have, but it runs across the whole face with print on both sides.
+  Scene scene = touching_pair(15.0);
+  const Face face = merged_face(scene, 0.0);
+  paint_print(scene, face, -0.1395, 0.140, 0.006, 0.0045);
+  const std::vector<Face> parts = SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr);
+  ASSERT_EQ(parts.size(), 2U);
+  for (const Face& part : parts) EXPECT_LT(distance_to_nearest_box_centre(part, scene), 0.003);
+  SeamSplitOptions no_full_span_rule;
+  no_full_span_rule.full_span_changes = no_full_span_rule.max_pattern_changes;
+  EXPECT_EQ(SeamSplitter(no_full_span_rule, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
+}
+
+TEST(SeamSplit, TheLastBarOfAPrintPatternIsNoSeam) {
+  // A dark bar across the whole box closing dense print (a bar every 3 mm) on one side only, as the
+  // last bar of a barcode does.
+  Scene scene = one_box();
+  const Face face = whole_top(scene, 0.0);
+  paint_bars(scene, face, {{0.010, 0.0015}});
+  paint_print(scene, face, -0.035, 0.0065, 0.003, 0.0);
+  EXPECT_EQ(SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
+  SeamSplitOptions no_side_check;
+  no_side_check.max_pattern_changes = no_side_check.full_span_changes;
+  EXPECT_EQ(SeamSplitter(no_side_check, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 2U);
 }
 
 TEST(SeamSplit, AGapShowingAnotherHueAsBrightAsTheBoxesIsASeam) {

@@ -352,6 +352,8 @@ struct SeamSplitOptions {
   double max_slope_deg = 3.0;       ///< the seam may cross the face's axes this obliquely
   double pattern_window_m = 0.015;  ///< strong grey changes this near a seam candidate are counted
   int max_pattern_changes = 8;      ///< more than this (median line): a barcode or print pattern, not a seam
+  double full_span_share = 0.9;     ///< a candidate seen on this share of the lines may have more changes:
+  int full_span_changes = 12;       ///< up to this many (two printed boxes' seam runs across the whole face)
   double support_offset_m = 0.008;  ///< a colour line needs the face's depth points this far on both sides
 
   template <class Visitor>
@@ -384,6 +386,16 @@ struct SeamSplitOptions {
             "A seam candidate whose median line has more such changes than this lies in the bars of a barcode "
             "or a print pattern, not in the gap between two boxes (which has a few: into the gap and out of "
             "it), and is not cut.",
+            schema::range(0, 1000));
+    v.field("full_span_share", full_span_share,
+            "A seam candidate seen on at least this share of the lines across the face may have up to "
+            "full_span_changes strong changes near it: the seam between two printed boxes runs across the whole "
+            "face with the print of both boxes beside it, where a print line on one box stops short of some lines.",
+            schema::range(0.1, 1.0));
+    v.field("full_span_changes", full_span_changes,
+            "Most strong grey changes (median line) near a seam candidate seen on full_span_share of the lines "
+            "with changes on both sides of it beyond its own (the print of two boxes; the last bar of a barcode "
+            "or a print pattern has them on one side). The bars of a barcode have twenty and more.",
             schema::range(0, 1000));
     v.field("support_offset_m", support_offset_m,
             "A colour line (min_colour_valley) is a seam on a sample line only where the face's depth points lie "
