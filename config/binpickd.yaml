@@ -400,6 +400,19 @@ perception:
       # mean heights differ by this much: a line along the rectangle can also run through one box
       # with a notch (m). [0 to 0.1]
       min_axis_step_m: 0.002
+      # A cut along an axis of the region's rectangle is also taken without that height step when a
+      # side read at the corner runs within this angle of the axis (deg; a box's edge that a ragged
+      # border turned a little), the part it cuts off has min_part_pixels and the colour image shows
+      # a seam along it (min_seam_share): of the cuts that part an L of touching boxes into
+      # rectangles, the shape alone cannot tell the one between them. 0 = never. [0 to 45]
+      side_axis_deg: 6
+      # Share of the samples along such a cut (every half grid pixel over the region) on which the
+      # colour image shows a seam: a line darker than both its sides within 3.5 mm of the cut. [0 to
+      # 1]
+      min_seam_share: 0.4
+      # Grey levels a seam along a cut is darker than both its sides, read 4.5 to 6 mm from the cut.
+      # [1 to 255]
+      min_seam_valley: 18
     # Regions of two levels (a thin box on a box) cut by height.
     step_split:
       # Cut a region in two by height where two levels fit it much better than one plane (a thin box

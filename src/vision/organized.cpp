@@ -7,6 +7,7 @@
 #include <deque>
 #include <limits>
 #include <optional>
+#include <tuple>
 
 #include "grid_component.hpp"
 #include "image_sampling.hpp"
@@ -1298,6 +1299,7 @@ std::vector<cv::Point> largest_contour(const cv::Mat& mask) {
 struct Cut {
   cv::Mat labels;
   int part_b = -1;  ///< the smaller part's label (the new region); -1: no cut
+  int part_b_pixels = 0;
   double fill = 0.0;
 };
 
@@ -1317,6 +1319,7 @@ Cut cut_along(const cv::Mat& mask, const cv::Point2f& from, const cv::Point2f& t
   if (by_area.size() != 2) return cut;
   std::sort(by_area.rbegin(), by_area.rend());
   cut.part_b = by_area[1].second;
+  cut.part_b_pixels = by_area[1].first;
   double weighted = 0.0;
   for (int k = 0; k < 2; ++k) {
     const cv::Mat part = cut.labels == by_area[static_cast<std::size_t>(k)].second;
@@ -1326,10 +1329,72 @@ Cut cut_along(const cv::Mat& mask, const cv::Point2f& from, const cv::Point2f& t
   return cut;
 }
 
+/// The region's plane point at a fractional grid position, from the four pixels around it; false
+/// where one of them has no depth.
+bool plane_point_at(const OrganizedCloud& cloud, const Plane& plane, cv::Point2f at, Eigen::Vector3d& out) {
+  const int u = static_cast<int>(std::floor(at.x)), v = static_cast<int>(std::floor(at.y));
+  if (u < 0 || v < 0 || u + 1 >= cloud.width || v + 1 >= cloud.height) return false;
+  const double fu = at.x - static_cast<float>(u), fv = at.y - static_cast<float>(v);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& [du, dv, w] : {std::tuple{0, 0, (1.0 - fu) * (1.0 - fv)}, std::tuple{1, 0, fu * (1.0 - fv)},
+                                  std::tuple{0, 1, (1.0 - fu) * fv}, std::tuple{1, 1, fu * fv}}) {
+    const auto i = static_cast<std::size_t>(cloud.index(u + du, v + dv));
+    if (!cloud.valid(i)) return false;
+    sum += w * cloud.points[i].cast<double>();
+  }
+  out = sum - plane.normal * plane.distance(sum);
+  return true;
+}
+
+/// Share of the samples, every half grid pixel where a cut line runs over the region (`mask`, whose
+/// pixel (0, 0) is the grid's `origin`; the line in the mask's coordinates), at which the colour
+/// image shows a seam along it: within 3.5 mm of the line (it runs through pixel centres, 6.5 mm
+/// apart, and the seam between them) a grey level `min_valley` darker than both sides, read 4.5 to
+/// 6 mm away. Read on the region's plane, not on the noisy depth.
+double seam_share_along(const OrganizedCloud& cloud, const cv::Mat& mask, cv::Point2f origin, const Plane& plane,
+                        cv::Point2f from, cv::Point2f to, const cv::Mat& bgr, const CameraIntrinsics& rgb,
+                        const Transform& T_rgb_base, double min_valley) {
+  const cv::Point2f d = to - from;
+  const float length = std::hypot(d.x, d.y);
+  if (length <= 0.0f) return 0.0;
+  const cv::Point2f step = d / length;
+  constexpr double kMm = 0.001;
+  int samples = 0, seams = 0;
+  for (float t = 0.0f; t <= length; t += 0.5f) {
+    const cv::Point2f on_mask = from + step * t;
+    const int x = static_cast<int>(std::lround(on_mask.x)), y = static_cast<int>(std::lround(on_mask.y));
+    if (x < 0 || y < 0 || x >= mask.cols || y >= mask.rows || mask.at<std::uint8_t>(y, x) == 0) continue;
+    const cv::Point2f at = on_mask + origin;
+    Eigen::Vector3d p, ahead;
+    if (!plane_point_at(cloud, plane, at, p) || !plane_point_at(cloud, plane, at + step, ahead)) continue;
+    const Eigen::Vector3d across = plane.normal.cross(ahead - p).normalized();
+    std::array<float, 25> grey{};  // every 0.5 mm from -6 to 6 mm
+    bool read = true;
+    for (std::size_t k = 0; k < grey.size() && read; ++k) {
+      Eigen::Vector2d uv;
+      std::array<float, 3> colour{};
+      const double offset = (static_cast<double>(k) - 12.0) * 0.5 * kMm;
+      read = project_to_rgb(rgb, T_rgb_base, p + across * offset, uv) &&
+             detail::colour_at(bgr, cv::Point2d(uv.x(), uv.y()), colour);
+      grey[k] = (colour[0] + colour[1] + colour[2]) / 3.0f;
+    }
+    if (!read) continue;
+    ++samples;
+    const float left = (grey[0] + grey[1] + grey[2] + grey[3]) / 4.0f;
+    const float right = (grey[21] + grey[22] + grey[23] + grey[24]) / 4.0f;
+    const float centre = *std::min_element(grey.begin() + 5, grey.begin() + 20);
+    if (static_cast<double>(std::min(left, right) - centre) >= min_valley) ++seams;
+  }
+  return samples > 0 ? static_cast<double>(seams) / samples : 0.0;
+}
+
 }  // namespace
 
+ConcaveSplitter::ConcaveSplitter(const ConcaveSplitOptions& options, const CellCalibration& calibration)
+    : options_(options), calibration_(calibration), T_rgb_base_(rgb_from_base(calibration)) {}
+
 int ConcaveSplitter::split(const OrganizedCloud& cloud, const OrganizedCloud& measured,
-                           const std::vector<Plane>& planes, Regions& regions) const {
+                           const std::vector<Plane>& planes, Regions& regions, const cv::Mat& bgr) const {
   if (!options_.enabled || planes.size() != regions.pixels.size()) return 0;
   std::vector<Plane> plane_of = planes;
   std::vector<int> cuts_of(regions.pixels.size(), 0);
@@ -1410,19 +1475,29 @@ int ConcaveSplitter::split(const OrganizedCloud& cloud, const OrganizedCloud& me
       const float length = std::hypot(d.x, d.y);
       if (length > 0.0f) lines.emplace_back(corner - d * (2.0f / length), other + d * (2.0f / length));
     }
-    constexpr int kSideSpan = 4;  // contour points over which a side's direction is read
+    constexpr int kSideSpan = 4;     // contour points over which a side's direction is read
+    std::vector<cv::Point2f> sides;  // unit directions of the sides meeting at the deepest corner
     for (const cv::Point2f& side : {corner - at(defects[0][2] - kSideSpan), corner - at(defects[0][2] + kSideSpan)}) {
       const float length = std::hypot(side.x, side.y);
-      if (length > 0.0f) lines.emplace_back(corner, corner + side * (reach / length));
+      if (length <= 0.0f) continue;
+      sides.push_back(side / length);
+      lines.emplace_back(corner, corner + side * (reach / length));
     }
     // The sides read over a few contour points turn with a ragged border; the boxes' edges run
     // along the region's rectangle, so the cuts through the corner along its two axes are tried
     // too. Such a line may also run through one box with a notch (a corner lost in shadow): it is
-    // taken only where the two parts' tops differ, as two touching boxes' do.
+    // taken only where the two parts' tops differ, as two touching boxes' do, or where the colour
+    // image shows the boundary between them (below).
     const std::size_t side_lines = lines.size();
     const float rect_angle = cv::minAreaRect(contour).angle * static_cast<float>(kPi / 180.0);
+    const auto cos_side = static_cast<float>(std::cos(options_.side_axis_deg * kPi / 180.0));
+    std::array<bool, 2> axis_along_side{};
     for (const cv::Point2f axis : {cv::Point2f(std::cos(rect_angle), std::sin(rect_angle)),
                                    cv::Point2f(-std::sin(rect_angle), std::cos(rect_angle))}) {
+      axis_along_side[lines.size() - side_lines] =
+          options_.side_axis_deg > 0.0 && std::any_of(sides.begin(), sides.end(), [&](const cv::Point2f& side) {
+            return std::abs(side.dot(axis)) >= cos_side;
+          });
       lines.emplace_back(corner - axis * reach, corner + axis * reach);
     }
     const auto step_between_parts = [&](const Cut& cut) {
@@ -1437,6 +1512,16 @@ int ConcaveSplitter::split(const OrganizedCloud& cloud, const OrganizedCloud& me
       }
       return count[0] > 0 && count[1] > 0 ? std::abs(sum[1] / count[1] - sum[0] / count[0]) : 0.0;
     };
+    // Without the step, a cut along an axis is taken where a side read at the corner runs along it,
+    // the part it cuts off is as large as the sides' own cuts leave, and the colour image shows a
+    // seam along it (touching boxes' rounded edges): of the cuts that make rectangles of an L of
+    // boxes, the shape alone cannot tell the one between them.
+    const cv::Point2f origin(static_cast<float>(x0 - kPad), static_cast<float>(y0 - kPad));
+    const auto along_a_seen_side = [&](std::size_t k, const Cut& cut) {
+      return !bgr.empty() && axis_along_side[k - side_lines] && cut.part_b_pixels >= options_.min_part_pixels &&
+             seam_share_along(cloud, mask, origin, plane_of[r], lines[k].first, lines[k].second, bgr, calibration_.rgb,
+                              T_rgb_base_, options_.min_seam_valley) >= options_.min_seam_share;
+    };
     Cut best;
     for (std::size_t k = 0; k < lines.size(); ++k) {
       // Along an axis the part cut off can be a neighbour's ledge a few pixels wide, which a
@@ -1444,7 +1529,9 @@ int ConcaveSplitter::split(const OrganizedCloud& cloud, const OrganizedCloud& me
       Cut cut = k < side_lines ? cut_along(mask, lines[k].first, lines[k].second, options_.min_part_pixels)
                                : cut_along(mask, lines[k].first, lines[k].second, options_.min_part_pixels / 2, 1);
       if (cut.part_b < 0 || cut.fill <= best.fill) continue;
-      if (k >= side_lines && step_between_parts(cut) < options_.min_axis_step_m) continue;
+      if (k >= side_lines && step_between_parts(cut) < options_.min_axis_step_m && !along_a_seen_side(k, cut)) {
+        continue;
+      }
       best = std::move(cut);
     }
     if (best.part_b < 0 || best.fill < fill + options_.min_gain) {

@@ -55,7 +55,7 @@ class Pipeline::Impl {
         normals(opts.fast.normals),
         grower(opts.fast.region_growing),
         merger(opts.fast.segment_merge),
-        concave(opts.fast.concave_split),
+        concave(opts.fast.concave_split, calib),
         step_splitter(opts.fast.step_split, floor_up(calib)),
         fold_splitter(opts.fast.fold_split),
         plane_fitter(opts.fast.plane_fit),
@@ -114,7 +114,7 @@ class Pipeline::Impl {
     const int joins = merger.merge(trace.cloud, static_cast<int>(segmentation.segments.size()), planes, regions);
     result.counts["fragments_joined"] = joins;
     if (joins > 0) fit_all();
-    const int cuts = concave.split(trace.cloud, raw, planes, regions);
+    const int cuts = concave.split(trace.cloud, raw, planes, regions, bgr);
     result.counts["regions_cut"] = cuts;
     if (cuts > 0) fit_all();
     // The step and fold splits only shrink regions and add new ones: only those are refitted.

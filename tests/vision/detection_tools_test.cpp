@@ -109,6 +109,45 @@ TEST_F(DetectionTools, EvaluatePoolsSeveralRecordingsAndNamesEachFrameWithItsRec
   EXPECT_NE(judged.output.find("--detections judges one RECORDING, 2 given"), std::string::npos) << judged.output;
 }
 
+/// binpick-evaluate's JSON summary of one simulated adjacent bin (ten cartons of one height pressed
+/// together, one frame), detected with the defaults and `config` (a YAML of perception options) over them.
+nlohmann::json judge_pressed_bin(const fs::path& root, int seed, const std::string& config) {
+  const fs::path rec = root / ("adjacent-" + std::to_string(seed));
+  if (!fs::exists(rec)) {
+    const ToolRun sim = run(tool("binpick-sim") + " --scene adjacent --frames 1 --seed " + std::to_string(seed) +
+                            " --out " + rec.string());
+    EXPECT_EQ(sim.exit_code, 0) << sim.output;
+  }
+  const fs::path options = root / "options.yaml";
+  std::ofstream(options) << config;
+  const fs::path summary = root / "pressed.json";
+  const ToolRun judged = run(tool("binpick-evaluate") + " " + rec.string() + " --config " + options.string() +
+                             " --json " + summary.string());
+  EXPECT_EQ(judged.exit_code, 0) << judged.output;
+  std::ifstream in(summary);
+  return nlohmann::json::parse(in);
+}
+
+TEST_F(DetectionTools, PressedCartonsGrownIntoOneRegionAreCutAlongTheSeamsBetweenThem) {
+  // Regressions from the fresh adjacent sets (bench/perception_sets.sh). Seed 506: glossy cartons whose
+  // region is not a rectangle; the cut through its corner along its rectangle, where the colour image
+  // shows the seam, parts them (concave_split.side_axis_deg).
+  const std::string defaults = "perception: {}\n";
+  const nlohmann::json cut = judge_pressed_bin(root_, 506, defaults);
+  EXPECT_EQ(cut["overall"]["count"], 10);
+  EXPECT_EQ(cut["rank0_failures"], 0);
+  const nlohmann::json shape_only =
+      judge_pressed_bin(root_, 506, "perception: {fast: {concave_split: {side_axis_deg: 0}}}\n");
+  EXPECT_LT(shape_only["overall"]["count"].get<int>(), 8);
+  EXPECT_EQ(shape_only["rank0_failures"], 1);
+  // Seed 813: printed cartons, whose seams have the print of both boxes beside them
+  // (seam_split.full_span_changes).
+  EXPECT_EQ(judge_pressed_bin(root_, 813, defaults)["overall"]["count"], 10);
+  const nlohmann::json print_refused =
+      judge_pressed_bin(root_, 813, "perception: {fast: {seam_split: {full_span_changes: 8}}}\n");
+  EXPECT_LT(print_refused["overall"]["count"].get<int>(), 5);
+}
+
 TEST_F(DetectionTools, ErrorsNameTheFileAndTheFlag) {
   const ToolRun missing =
       run(tool("binpick-detect") + " " + (root_ / "nowhere").string() + " --out " + (root_ / "x").string());

@@ -460,6 +460,9 @@ struct ConcaveSplitOptions {
   double occluder_height_m = 0.015;  ///< hull pixels this far above the region's plane mean a box lies on it
   int max_cuts = 2;                  ///< most cuts per region
   double min_axis_step_m = 0.002;    ///< a cut along the region's rectangle needs parts this much apart in height
+  double side_axis_deg = 6.0;        ///< or a side at the corner within this of the axis, and a seam along it
+  double min_seam_share = 0.4;       ///< share of the cut's samples on which the colour image shows the seam
+  double min_seam_valley = 18.0;     ///< grey levels such a seam is darker than both its sides
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -489,19 +492,37 @@ struct ConcaveSplitOptions {
             "along the axes of its rectangle (ragged borders turn the sides), when the two parts' mean heights "
             "differ by this much: a line along the rectangle can also run through one box with a notch (m).",
             schema::range(0.0, 0.1));
+    v.field("side_axis_deg", side_axis_deg,
+            "A cut along an axis of the region's rectangle is also taken without that height step when a side read "
+            "at the corner runs within this angle of the axis (deg; a box's edge that a ragged border turned a "
+            "little), the part it cuts off has min_part_pixels and the colour image shows a seam along it "
+            "(min_seam_share): of the cuts that part an L of touching boxes into rectangles, the shape alone cannot "
+            "tell the one between them. 0 = never.",
+            schema::range(0.0, 45.0));
+    v.field("min_seam_share", min_seam_share,
+            "Share of the samples along such a cut (every half grid pixel over the region) on which the colour image "
+            "shows a seam: a line darker than both its sides within 3.5 mm of the cut.",
+            schema::range(0.0, 1.0));
+    v.field("min_seam_valley", min_seam_valley,
+            "Grey levels a seam along a cut is darker than both its sides, read 4.5 to 6 mm from the cut.",
+            schema::range(1.0, 255.0));
   }
 };
 
 class ConcaveSplitter {
  public:
   explicit ConcaveSplitter(const ConcaveSplitOptions& options) : options_(options) {}
+  ConcaveSplitter(const ConcaveSplitOptions& options, const CellCalibration& calibration);
   /// Cuts regions in place (new parts are appended); `planes` are the regions' planes, `measured`
-  /// the same grid from the unsmoothed depth (the parts' heights); returns the cuts made.
+  /// the same grid from the unsmoothed depth (the parts' heights), `bgr` the colour image the seams
+  /// are read in (empty: none, and the calibration is not used); returns the cuts made.
   int split(const OrganizedCloud& cloud, const OrganizedCloud& measured, const std::vector<Plane>& planes,
-            Regions& regions) const;
+            Regions& regions, const cv::Mat& bgr = cv::Mat()) const;
 
  private:
   ConcaveSplitOptions options_;
+  CellCalibration calibration_;
+  Transform T_rgb_base_ = Transform::Identity();
 };
 
 /// A thin box lying on a larger one, in a single noisy ToF frame: the smoothing blurs the step
