@@ -72,7 +72,7 @@ ConcaveSplitOptions options() {
 
 TEST(ConcaveSplit, ALedgeOfALowerNeighbourIsCutOffAlongTheRectangle) {
   LedgeScene scene(0.095);
-  EXPECT_EQ(ConcaveSplitter(options()).split(scene.smoothed, scene.measured, scene.planes, scene.regions), 1);
+  EXPECT_EQ(ConcaveSplitter(options(), {}).split(scene.smoothed, scene.measured, scene.planes, scene.regions), 1);
   ASSERT_EQ(scene.regions.pixels.size(), 2U);
   const auto smaller = std::min_element(scene.regions.pixels.begin(), scene.regions.pixels.end(),
                                         [](const auto& a, const auto& b) { return a.size() < b.size(); });
@@ -84,10 +84,10 @@ TEST(ConcaveSplit, ALedgeOfALowerNeighbourIsCutOffAlongTheRectangle) {
 
 TEST(ConcaveSplit, TheSameShapeAtOneHeightIsOneBoxWithANotch) {
   LedgeScene scene(0.100);
-  EXPECT_EQ(ConcaveSplitter(options()).split(scene.smoothed, scene.measured, scene.planes, scene.regions), 0);
+  EXPECT_EQ(ConcaveSplitter(options(), {}).split(scene.smoothed, scene.measured, scene.planes, scene.regions), 0);
   ConcaveSplitOptions any_step = options();
   any_step.min_axis_step_m = 0.0;
-  EXPECT_EQ(ConcaveSplitter(any_step).split(scene.smoothed, scene.measured, scene.planes, scene.regions), 1);
+  EXPECT_EQ(ConcaveSplitter(any_step, {}).split(scene.smoothed, scene.measured, scene.planes, scene.regions), 1);
 }
 
 }  // namespace

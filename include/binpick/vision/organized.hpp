@@ -511,11 +511,10 @@ struct ConcaveSplitOptions {
 
 class ConcaveSplitter {
  public:
-  explicit ConcaveSplitter(const ConcaveSplitOptions& options) : options_(options) {}
   ConcaveSplitter(const ConcaveSplitOptions& options, const CellCalibration& calibration);
   /// Cuts regions in place (new parts are appended); `planes` are the regions' planes, `measured`
   /// the same grid from the unsmoothed depth (the parts' heights), `bgr` the colour image the seams
-  /// are read in (empty: none, and the calibration is not used); returns the cuts made.
+  /// are read in through the calibration (empty: none); returns the cuts made.
   int split(const OrganizedCloud& cloud, const OrganizedCloud& measured, const std::vector<Plane>& planes,
             Regions& regions, const cv::Mat& bgr = cv::Mat()) const;
 
