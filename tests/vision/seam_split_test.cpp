@@ -3,7 +3,6 @@
 // outline) cross the seam a few degrees obliquely or dark print hides part of
 // it, and not along the bars of a barcode printed across one box; a line of
 // another hue as bright as the boxes is a seam too, a band's edge is not.
-#include <array>
 #include <cmath>
 
 #include "synthetic_scene.hpp"
