@@ -12,6 +12,7 @@
 #include "grid_component.hpp"
 #include "image_sampling.hpp"
 #include "parallel.hpp"
+#include "shifted_rows.hpp"
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -1166,6 +1167,19 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
       on_both_sides[static_cast<std::size_t>(line * steps + at)] = std::min(before, after);
     }
   }
+  // Each line's valleys with 0 where there is none, and 1 where there is one: a slope's seen lines
+  // and valley sums then come from shifted rows added whole (contiguous, vectorised), the
+  // candidates' counts of changes from a second look at the few lines that pass.
+  std::vector<double> valley_or_zero(samples, 0.0);
+  std::vector<int> has_valley(samples, 0);
+  for (std::size_t i = 0; i < samples; ++i) {
+    if (valleys[i] != not_a_valley) {
+      valley_or_zero[i] = valleys[i];
+      has_valley[i] = 1;
+    }
+  }
+  std::vector<double> depth_sums(static_cast<std::size_t>(steps));
+  std::vector<int> seen_counts(static_cast<std::size_t>(steps));
   std::array<int, kLines> near_changes{};
   std::array<int, kLines> near_both_sides{};
   bool found = false;
@@ -1176,22 +1190,31 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
       shift[static_cast<std::size_t>(line)] =
           static_cast<int>(std::lround(slope_index * slope_step * line_offset(line) / kStep));
     }
+    std::fill(depth_sums.begin(), depth_sums.end(), 0.0);
+    std::fill(seen_counts.begin(), seen_counts.end(), 0);
+    for (int line = 0; line < kLines; ++line) {
+      // Seam position k reads sample k + shift of this line, which must keep its sides on the line.
+      const int line_shift = shift[static_cast<std::size_t>(line)];
+      const int lo = std::max(margin, offset - line_shift);
+      const int hi = std::min(steps - margin, steps - offset - line_shift);
+      const std::size_t row = static_cast<std::size_t>(line * steps);
+      detail::add_shifted_row(valley_or_zero.data() + row, has_valley.data() + row, line_shift, lo, hi,
+                              depth_sums.data(), seen_counts.data());
+    }
     for (int k = margin; k < steps - margin; ++k) {
-      int seen = 0;
-      double depth_sum = 0.0;
+      const int seen = seen_counts[static_cast<std::size_t>(k)];
+      const double depth_sum = depth_sums[static_cast<std::size_t>(k)];
+      if (seen < options_.min_span_share * kLines || depth_sum / seen <= strength) continue;
+      int listed = 0;
       for (int line = 0; line < kLines; ++line) {
         const int at = k + shift[static_cast<std::size_t>(line)];
         if (at - offset < 0 || at + offset >= steps) continue;
         const auto i = static_cast<std::size_t>(line * steps + at);
-        const double valley = valleys[i];
-        if (valley != not_a_valley) {
-          near_changes[static_cast<std::size_t>(seen)] = pattern[i];
-          near_both_sides[static_cast<std::size_t>(seen)] = on_both_sides[i];
-          ++seen;
-          depth_sum += valley;
-        }
+        if (has_valley[i] == 0) continue;
+        near_changes[static_cast<std::size_t>(listed)] = pattern[i];
+        near_both_sides[static_cast<std::size_t>(listed)] = on_both_sides[i];
+        ++listed;
       }
-      if (seen < options_.min_span_share * kLines || depth_sum / seen <= strength) continue;
       // The median line's count of strong changes near the seam.
       const auto middle = near_changes.begin() + seen / 2;
       std::nth_element(near_changes.begin(), middle, near_changes.begin() + seen);
