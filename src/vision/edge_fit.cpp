@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "image_sampling.hpp"
+#include "shifted_rows.hpp"
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -540,6 +541,7 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
   // Sides 0/1: u = +-half[0] (running along y); sides 2/3: v = +-half[1] (running along x).
   std::array<SideLine, 4> sides;
   std::vector<float> strength;
+  std::vector<int> clear_flags;
   std::vector<double> along_m;
   std::vector<std::array<float, 3>> colours(static_cast<std::size_t>(span + 2));
   for (int side = 0; side < 4; ++side) {
@@ -550,6 +552,7 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
     const double half_along = half[static_cast<std::size_t>(1 - axis)] * 0.9;
     const int lines = std::max(4, static_cast<int>(2.0 * half_along / options_.sample_spacing_m));
     strength.assign(static_cast<std::size_t>(lines * span), 0.0f);
+    clear_flags.assign(static_cast<std::size_t>(lines * span), 0);  // 1 where the strength is a clear edge's
     along_m.assign(static_cast<std::size_t>(lines), 0.0);
     std::vector<bool> line_ok(static_cast<std::size_t>(lines), false);
     for (int j = 0; j < lines; ++j) {
@@ -573,7 +576,9 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
         const auto& a = colours[static_cast<std::size_t>(i)];
         const auto& b = colours[static_cast<std::size_t>(i + 2)];
         const float change = std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]);
-        strength[static_cast<std::size_t>(j * span + i)] = std::min(change, static_cast<float>(cap));
+        const float capped = std::min(change, static_cast<float>(cap));
+        strength[static_cast<std::size_t>(j * span + i)] = capped;
+        clear_flags[static_cast<std::size_t>(j * span + i)] = static_cast<double>(capped) >= 0.5 * cap ? 1 : 0;
       }
     }
     const int usable = static_cast<int>(std::count(line_ok.begin(), line_ok.end(), true));
@@ -588,6 +593,19 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
     std::vector<int> used_lines;
     for (int j = 0; j < lines; ++j) {
       if (line_ok[static_cast<std::size_t>(j)]) used_lines.push_back(j);
+    }
+    // Prefix sums of the strengths and clear flags over the usable lines, row by row: the lines a
+    // slope shifts alike (a run of neighbours) are then added as one difference of two rows.
+    const auto used = used_lines.size();
+    std::vector<double> prefix_strength((used + 1) * static_cast<std::size_t>(span), 0.0);
+    std::vector<int> prefix_clear((used + 1) * static_cast<std::size_t>(span), 0);
+    for (std::size_t k = 0; k < used; ++k) {
+      const auto row = static_cast<std::size_t>(used_lines[k] * span);
+      const std::size_t below = k * static_cast<std::size_t>(span), above = below + static_cast<std::size_t>(span);
+      for (std::size_t i = 0; i < static_cast<std::size_t>(span); ++i) {
+        prefix_strength[above + i] = prefix_strength[below + i] + static_cast<double>(strength[row + i]);
+        prefix_clear[above + i] = prefix_clear[below + i] + clear_flags[row + i];
+      }
     }
     const auto offsets_for = [&](double slope) {
       shift_of_line.resize(used_lines.size());
@@ -608,24 +626,24 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
       }
       return sum / (cap * usable);
     };
-    // line_score for every start i0 of one slope at once: each sample line's row is added
-    // shifted (contiguous, in the same order per start as line_score adds it).
+    // line_score for every start i0 of one slope at once: each run of lines at one shift is added
+    // shifted, as a difference of prefix rows (contiguous).
     std::vector<double> row_sum(static_cast<std::size_t>(span));
     std::vector<int> row_clear(static_cast<std::size_t>(span));
     const auto score_all_starts = [&] {
       std::fill(row_sum.begin(), row_sum.end(), 0.0);
       std::fill(row_clear.begin(), row_clear.end(), 0);
-      for (std::size_t k = 0; k < used_lines.size(); ++k) {
-        const int shift = shift_of_line[k];
-        const float* row = strength.data() + static_cast<std::size_t>(used_lines[k] * span);
+      for (std::size_t first = 0; first < used;) {
+        const int shift = shift_of_line[first];
+        std::size_t end = first + 1;
+        while (end < used && shift_of_line[end] == shift) ++end;
+        const std::size_t lower = first * static_cast<std::size_t>(span), upper = end * static_cast<std::size_t>(span);
         // i = i0 + shift must lie in [0, span).
-        const int first = std::max(0, -shift);
-        const int last = std::min(span, span - shift);
-        for (int i0 = first; i0 < last; ++i0) {
-          const auto value = static_cast<double>(row[i0 + shift]);
-          row_sum[static_cast<std::size_t>(i0)] += value;
-          row_clear[static_cast<std::size_t>(i0)] += value >= 0.5 * cap ? 1 : 0;
-        }
+        detail::add_shifted_rows_between(prefix_strength.data() + upper, prefix_strength.data() + lower,
+                                         prefix_clear.data() + upper, prefix_clear.data() + lower, shift,
+                                         std::max(0, -shift), std::min(span, span - shift), row_sum.data(),
+                                         row_clear.data());
+        first = end;
       }
     };
     // The straight line (shift, slope) of best score starting at sample `first_i0` to `last_i0`.
