@@ -1004,15 +1004,29 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
   // Each line is projected every kKnot samples and taken as straight in between: over 8 mm the
   // lens distortion bends it by far less than a pixel.
   constexpr int kKnot = 8;
+  // Knot j lies at sample kKnot * j, the last one at the line's last sample.
+  const int knots = (steps - 1) / kKnot + 2;
+  std::vector<Eigen::Vector2d> knot_uv(static_cast<std::size_t>(knots));
+  std::vector<std::uint8_t> knot_seen(static_cast<std::size_t>(knots));
   for (int line = 0; line < kLines; ++line) {
     const double s = line_offset(line);
-    const auto pixel = [&](int k, Eigen::Vector2d& uv) {
-      return project_to_rgb(calibration_.rgb, T_rgb_base_, c + a * (-along / 2.0 + (k + 0.5) * kStep) + b * s, uv);
-    };
+    for (int j = 0; j < knots; ++j) {
+      const int k = std::min(j * kKnot, steps - 1);
+      const auto at = static_cast<std::size_t>(j);
+      knot_seen[at] =
+          project_to_rgb(calibration_.rgb, T_rgb_base_, c + a * (-along / 2.0 + (k + 0.5) * kStep) + b * s, knot_uv[at])
+              ? 1
+              : 0;
+    }
     for (int k0 = 0; k0 < steps; k0 += kKnot) {
       const int k1 = std::min(k0 + kKnot, steps - 1);
-      Eigen::Vector2d uv0, uv1;
-      if (!pixel(k0, uv0) || !pixel(k1, uv1)) continue;
+      const auto segment = static_cast<std::size_t>(k0 / kKnot);
+      if (knot_seen[segment] == 0 || knot_seen[segment + 1] == 0) continue;
+      const Eigen::Vector2d& uv0 = knot_uv[segment];
+      const Eigen::Vector2d& uv1 = knot_uv[segment + 1];
+      // The segment's end is read by the next segment, as its start, when there is one to read it.
+      const bool next_reads_end = k0 + kKnot < steps && knot_seen[segment + 1] != 0 && knot_seen[segment + 2] != 0;
+      const int last = next_reads_end ? k1 - 1 : k1;
       const auto read = [&](int k, double between) -> std::optional<std::array<float, 3>> {
         const double f = k1 > k0 ? (k + between - k0) / (k1 - k0) : 0.0;
         const Eigen::Vector2d uv = uv0 + (uv1 - uv0) * f;
@@ -1020,7 +1034,7 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
         if (!detail::colour_at(bgr, cv::Point2d(uv.x(), uv.y()), colour)) return std::nullopt;
         return colour;
       };
-      for (int k = k0; k <= k1; ++k) {
+      for (int k = k0; k <= last; ++k) {
         const auto i = static_cast<std::size_t>(line * steps + k);
         if (const auto colour = read(k, 0.0)) {
           for (std::size_t ch = 0; ch < 3; ++ch) channels[ch][i] = (*colour)[ch];
