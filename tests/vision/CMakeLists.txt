@@ -37,3 +37,6 @@ binpick_add_gtest(segmentation_tools_test SOURCES segmentation_tools_test.cpp
   DEPS binpick_segmentation opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json LABELS integration)
 add_dependencies(segmentation_tools_test binpick-segment binpick-evaluate-segments)
 # --- end rgb ---
+# The vectorised kernels are internal to binpick_vision: their headers are read from src/.
+binpick_add_gtest(sampling_kernels_test SOURCES sampling_kernels_test.cpp DEPS opencv_core LABELS unit)
+target_include_directories(sampling_kernels_test PRIVATE ${PROJECT_SOURCE_DIR}/src/vision)
