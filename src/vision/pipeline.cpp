@@ -1,6 +1,7 @@
 #include "binpick/vision/pipeline.hpp"
 
 #include <cmath>
+#include <unordered_map>
 
 #include "lap_timer.hpp"
 #include "parallel.hpp"
@@ -101,38 +102,50 @@ class Pipeline::Impl {
     clock.lap("region_growing");
     std::vector<Plane> planes;
     std::vector<std::vector<Eigen::Vector3f>> supports;
-    const auto fit_all = [&] {
-      const int count = static_cast<int>(regions.pixels.size());
-      planes.assign(regions.pixels.size(), Plane{});
-      supports.assign(regions.pixels.size(), {});
-      for_each_index(count, [&](int r) {
-        planes[static_cast<std::size_t>(r)] =
-            plane_fitter.fit(trace.cloud, regions, r, Eigen::Vector3d::UnitZ(), supports[static_cast<std::size_t>(r)]);
+    // The pixels each plane was fitted to. A plane is a function of its region's pixels, and the
+    // merge and the splits below change a few regions only: a region whose pixels are those of one
+    // fitted before (a pixel lies in one region, so its first pixel names that one) keeps its plane.
+    std::vector<std::vector<int>> fitted_pixels;
+    const auto fit_changed = [&] {
+      std::unordered_map<int, std::size_t> fitted_by_first;
+      for (std::size_t r = 0; r < fitted_pixels.size(); ++r) {
+        if (!fitted_pixels[r].empty()) fitted_by_first.emplace(fitted_pixels[r].front(), r);
+      }
+      std::vector<Plane> old_planes = std::move(planes);
+      std::vector<std::vector<Eigen::Vector3f>> old_supports = std::move(supports);
+      const std::size_t count = regions.pixels.size();
+      planes.assign(count, Plane{});
+      supports.assign(count, {});
+      std::vector<int> refit;
+      for (std::size_t r = 0; r < count; ++r) {
+        const std::vector<int>& pixels = regions.pixels[r];
+        const auto same = pixels.empty() ? fitted_by_first.end() : fitted_by_first.find(pixels.front());
+        if (same != fitted_by_first.end() && fitted_pixels[same->second] == pixels) {
+          planes[r] = old_planes[same->second];
+          supports[r] = std::move(old_supports[same->second]);
+        } else {
+          refit.push_back(static_cast<int>(r));
+        }
+      }
+      for_each_index(static_cast<int>(refit.size()), [&](int k) {
+        const auto r = static_cast<std::size_t>(refit[static_cast<std::size_t>(k)]);
+        planes[r] = plane_fitter.fit(trace.cloud, regions, refit[static_cast<std::size_t>(k)], Eigen::Vector3d::UnitZ(),
+                                     supports[r]);
       });
+      fitted_pixels = regions.pixels;
     };
-    fit_all();
+    fit_changed();
     const int joins = merger.merge(trace.cloud, static_cast<int>(segmentation.segments.size()), planes, regions);
     result.counts["fragments_joined"] = joins;
-    if (joins > 0) fit_all();
+    if (joins > 0) fit_changed();
     const int cuts = concave.split(trace.cloud, raw, planes, regions, bgr);
     result.counts["regions_cut"] = cuts;
-    if (cuts > 0) fit_all();
-    // The step and fold splits only shrink regions and add new ones: only those are refitted.
-    std::vector<std::size_t> sizes(regions.pixels.size());
-    for (std::size_t r = 0; r < sizes.size(); ++r) sizes[r] = regions.pixels[r].size();
+    if (cuts > 0) fit_changed();
     const int steps = step_splitter.split(trace.cloud, regions);
     result.counts["regions_cut_by_height"] = steps;
     const int folds = fold_splitter.split(trace.cloud, normal_grid, regions);
     result.counts["regions_cut_at_folds"] = folds;
-    if (steps + folds > 0) {
-      planes.resize(regions.pixels.size());
-      supports.resize(regions.pixels.size());
-      for_each_index(static_cast<int>(regions.pixels.size()), [&](int r) {
-        const auto k = static_cast<std::size_t>(r);
-        if (k < sizes.size() && regions.pixels[k].size() == sizes[k]) return;
-        planes[k] = plane_fitter.fit(trace.cloud, regions, r, Eigen::Vector3d::UnitZ(), supports[k]);
-      });
-    }
+    if (steps + folds > 0) fit_changed();
     result.counts["planes"] = static_cast<int>(planes.size());
     clock.lap("plane_fit");
     std::vector<Face> faces(regions.pixels.size());
