@@ -31,26 +31,25 @@ double estimate_depth_noise_m(const cv::Mat& depth_m) {
   if (depth_m.empty() || depth_m.type() != CV_32FC1 || depth_m.cols < 3) return 0.0;
   // z[u] - (z[u-1] + z[u+1]) / 2 has variance 1.5 sigma^2 on a plane seen square-on (and nearly so
   // on a tilted one over three pixels); the median absolute value over 0.6745 is its sigma.
-  // The median in two passes, without sorting them all: a histogram finds the bin that holds it,
-  // then only that bin's residuals are ordered.
+  // The median without sorting them all: a histogram finds the bin that holds it, then only that
+  // bin's residuals are ordered.
   constexpr float kMax = 0.05f;
   constexpr int kBins = 5000;  // 10 um each
-  const auto for_each_residual = [&](const auto& use) {
-    for (int v = 0; v < depth_m.rows; ++v) {
-      const float* row = depth_m.ptr<float>(v);
-      for (int u = 1; u + 1 < depth_m.cols; ++u) {
-        if (!(row[u - 1] > 0.0f && row[u] > 0.0f && row[u + 1] > 0.0f)) continue;
-        const float residual = std::abs(row[u] - 0.5f * (row[u - 1] + row[u + 1]));
-        if (residual < kMax) use(residual, std::min(kBins - 1, static_cast<int>(residual * (kBins / kMax))));
-      }
-    }
-  };
+  std::vector<float> residuals;
+  residuals.reserve(static_cast<std::size_t>(depth_m.rows) * static_cast<std::size_t>(depth_m.cols));
   std::vector<int> histogram(kBins, 0);
-  std::size_t count = 0;
-  for_each_residual([&](float, int bin) {
-    ++histogram[static_cast<std::size_t>(bin)];
-    ++count;
-  });
+  const auto bin_of = [](float residual) { return std::min(kBins - 1, static_cast<int>(residual * (kBins / kMax))); };
+  for (int v = 0; v < depth_m.rows; ++v) {
+    const float* row = depth_m.ptr<float>(v);
+    for (int u = 1; u + 1 < depth_m.cols; ++u) {
+      if (!(row[u - 1] > 0.0f && row[u] > 0.0f && row[u + 1] > 0.0f)) continue;
+      const float residual = std::abs(row[u] - 0.5f * (row[u - 1] + row[u + 1]));
+      if (residual >= kMax) continue;
+      residuals.push_back(residual);
+      ++histogram[static_cast<std::size_t>(bin_of(residual))];
+    }
+  }
+  const std::size_t count = residuals.size();
   if (count < 100) return 0.0;
   // The element of rank count / 2, as nth_element would pick it from all residuals.
   std::size_t rank = count / 2;
@@ -61,9 +60,9 @@ double estimate_depth_noise_m(const cv::Mat& depth_m) {
   }
   std::vector<float> in_bin;
   in_bin.reserve(static_cast<std::size_t>(histogram[static_cast<std::size_t>(median_bin)]));
-  for_each_residual([&](float residual, int bin) {
-    if (bin == median_bin) in_bin.push_back(residual);
-  });
+  for (const float residual : residuals) {
+    if (bin_of(residual) == median_bin) in_bin.push_back(residual);
+  }
   const auto middle = in_bin.begin() + static_cast<long>(rank);
   std::nth_element(in_bin.begin(), middle, in_bin.end());
   return 1.4826 * static_cast<double>(*middle) / std::sqrt(1.5);
@@ -499,11 +498,10 @@ std::vector<Eigen::Vector3f> OrganizedNormals::compute(const OrganizedCloud& clo
       const auto i = static_cast<std::size_t>(cloud.index(u, v));
       if (!finite(raw[i])) continue;
       Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-      for (int dv = -1; dv <= 1; ++dv) {
-        for (int du = -1; du <= 1; ++du) {
-          const int uu = u + du;
-          const int vv = v + dv;
-          if (uu < 0 || vv < 0 || uu >= cloud.width || vv >= cloud.height) continue;
+      // The 3 x 3 neighbourhood clipped to the grid, row by row.
+      const int vv_end = std::min(v + 1, cloud.height - 1), uu_end = std::min(u + 1, cloud.width - 1);
+      for (int vv = std::max(v - 1, 0); vv <= vv_end; ++vv) {
+        for (int uu = std::max(u - 1, 0); uu <= uu_end; ++uu) {
           const auto j = static_cast<std::size_t>(cloud.index(uu, vv));
           if (finite(raw[j]) && continuous_at(i, j)) sum += raw[j];
         }
@@ -545,6 +543,9 @@ Regions RegionGrower::grow(const OrganizedCloud& cloud, const std::vector<Eigen:
     // between a box top and the floor is continuous locally but leaves it.
     Eigen::Vector3d point_sum = cloud.points[seed_index].cast<double>();
     Eigen::Vector3d normal_sum = normals[seed_index].cast<double>();
+    // That plane, computed again only when a pixel has joined since.
+    Eigen::Vector3d region_mean = Eigen::Vector3d::Zero(), region_normal = Eigen::Vector3d::UnitZ();
+    bool region_plane_stale = true;
     for (std::size_t head = 0; head < queue.size(); ++head) {
       const int i = queue[head];
       const auto ii = static_cast<std::size_t>(i);
@@ -560,8 +561,12 @@ Regions RegionGrower::grow(const OrganizedCloud& cloud, const std::vector<Eigen:
         if (normals[ii].dot(normals[jj]) < cos_max) continue;
         if (std::abs(normals[ii].dot(cloud.points[jj] - cloud.points[ii])) > max_distance) continue;
         if (max_region_distance > 0.0) {
-          const Eigen::Vector3d mean = point_sum / static_cast<double>(queue.size());
-          if (std::abs(normal_sum.normalized().dot(cloud.points[jj].cast<double>() - mean)) > max_region_distance) {
+          if (region_plane_stale) {
+            region_mean = point_sum / static_cast<double>(queue.size());
+            region_normal = normal_sum.normalized();
+            region_plane_stale = false;
+          }
+          if (std::abs(region_normal.dot(cloud.points[jj].cast<double>() - region_mean)) > max_region_distance) {
             continue;
           }
         }
@@ -574,6 +579,7 @@ Regions RegionGrower::grow(const OrganizedCloud& cloud, const std::vector<Eigen:
         queue.push_back(j);
         point_sum += cloud.points[jj].cast<double>();
         normal_sum += normals[jj].cast<double>();
+        region_plane_stale = true;
       }
     }
     if (static_cast<int>(queue.size()) < options_.min_region_px) {
