@@ -492,6 +492,10 @@ std::vector<Eigen::Vector3f> OrganizedNormals::compute(const OrganizedCloud& clo
     }
   });
   if (!options_.smooth) return raw;
+  // A pixel without a normal joins no neighbourhood: a NaN range fails every continuity test.
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    if (!finite(raw[i])) range[i] = nan;
+  }
   std::vector<Eigen::Vector3f> smoothed(cloud.size(), Eigen::Vector3f(nan, nan, nan));
   detail::for_each_index(cloud.height, [&](int v) {
     for (int u = 0; u < cloud.width; ++u) {
@@ -503,7 +507,7 @@ std::vector<Eigen::Vector3f> OrganizedNormals::compute(const OrganizedCloud& clo
       for (int vv = std::max(v - 1, 0); vv <= vv_end; ++vv) {
         for (int uu = std::max(u - 1, 0); uu <= uu_end; ++uu) {
           const auto j = static_cast<std::size_t>(cloud.index(uu, vv));
-          if (finite(raw[j]) && continuous_at(i, j)) sum += raw[j];
+          if (continuous_at(i, j)) sum += raw[j];
         }
       }
       smoothed[i] = sum.normalized();
