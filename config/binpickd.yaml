@@ -515,6 +515,11 @@ perception:
       # a higher box lying over the face, its side seen as a band, has the face on one side only. [0
       # to 0.1]
       support_offset_m: 0.008
+      # A colour line (min_colour_valley) whose grey is more than this many levels lighter than both
+      # its sides is print (a white line, a light band's edge), not a seam: the gap between two
+      # boxes is lit less than the tops beside it; seams between pressed boxes measured up to 12-18
+      # lighter (the floor through the gap). 255 = not checked. [0 to 255]
+      max_light_rise: 25
     # Face rectangles snapped to the box edges in the RGB image, plane refitted inside.
     edge_fit:
       # Snap each face rectangle to the box edges in the RGB image and refit its plane.

@@ -1155,9 +1155,12 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
       const std::size_t i = first_sample + static_cast<std::size_t>(at);
       const auto valley = static_cast<double>(std::min(left, right) - centre);
       const auto colour_valley = static_cast<double>(line_contrast[static_cast<std::size_t>(at)] * colour_scale);
+      const float lightest = std::max({row[at - 1], row[at], row[at + 1]});
+      const auto light_rise = static_cast<double>(lightest - std::max(left, right));
       if (valley >= options_.min_valley) {
         valleys[i] = valley;
-      } else if (colour_valley >= options_.min_valley && face_on_both_sides(line, at)) {
+      } else if (colour_valley >= options_.min_valley && light_rise <= options_.max_light_rise &&
+                 face_on_both_sides(line, at)) {
         valleys[i] = colour_valley;
       }
     }

@@ -2,7 +2,7 @@
 // the dark seam between them, also when the face's axes (from a coarse depth
 // outline) cross the seam a few degrees obliquely or dark print hides part of
 // it, and not along the bars of a barcode printed across one box; a line of
-// another hue as bright as the boxes is a seam too, a band's edge is not.
+// another hue as bright as the boxes is a seam too, a band's edge or a white print line is not.
 #include <cmath>
 
 #include "synthetic_scene.hpp"
@@ -182,11 +182,12 @@ TEST(SeamSplit, ADarkBarAmongTheBarsOfABarcodeIsNoSeam) {
   EXPECT_EQ(SeamSplitter(no_pattern_check, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 2U);
 }
 
-/// The box's colour at the face's centre, with blue and red moved apart by `shift` (the grey level kept).
+/// The box's colour beside the lines the tests paint (x = 4 mm, y = 20 mm on the face: off the label at
+/// its centre), with blue and red moved apart by `shift` (the grey level kept).
 cv::Scalar other_hue_as_bright(const Scene& scene, const Face& face, double shift) {
   Eigen::Vector2d uv;
-  EXPECT_TRUE(
-      project_to_rgb(scene.calibration.rgb, rgb_from_base(scene.calibration), face.T_base_face.translation(), uv));
+  EXPECT_TRUE(project_to_rgb(scene.calibration.rgb, rgb_from_base(scene.calibration),
+                             face.T_base_face * Eigen::Vector3d(0.004, 0.020, 0.0), uv));
   const cv::Vec3b box = scene.frames.rgb.bgr.at<cv::Vec3b>(static_cast<int>(uv.y()), static_cast<int>(uv.x()));
   EXPECT_GE(box[2], shift) << "the box's red leaves no room for the shift";
   EXPECT_LE(box[0] + shift, 255.0) << "the box's blue leaves no room for the shift";
@@ -243,6 +244,19 @@ TEST(SeamSplit, AGapShowingAnotherHueAsBrightAsTheBoxesIsASeam) {
   SeamSplitOptions grey_only;
   grey_only.min_colour_valley = 255.0;
   EXPECT_EQ(SeamSplitter(grey_only, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
+}
+
+TEST(SeamSplit, AWhitePrintLineIsNoSeam) {
+  // A thin white line of print across one box differs from both sides in every channel, as a gap
+  // showing another hue does, but it is lighter than both: the gap between two boxes is lit less
+  // than the tops beside it.
+  Scene scene = one_box();
+  Face face = whole_top(scene, 0.0);
+  paint_bars(scene, face, {{0.010, 0.0015}}, {-0.45, 0.45}, {235, 235, 235});
+  EXPECT_EQ(SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
+  SeamSplitOptions unchecked;
+  unchecked.max_light_rise = 255.0;
+  EXPECT_EQ(SeamSplitter(unchecked, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 2U);
 }
 
 /// Depth points on the face's plane every 6 mm (a ToF pixel's pitch) where x (face frame) lies in [from, to).

@@ -355,6 +355,7 @@ struct SeamSplitOptions {
   double full_span_share = 0.9;     ///< a candidate seen on this share of the lines may have more changes:
   int full_span_changes = 12;       ///< up to this many (two printed boxes' seam runs across the whole face)
   double support_offset_m = 0.008;  ///< a colour line needs the face's depth points this far on both sides
+  double max_light_rise = 25.0;     ///< a colour line more grey levels lighter than both sides is print
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -402,6 +403,12 @@ struct SeamSplitOptions {
             "this far on both sides of it (m, about a ToF pixel; 0 = not checked): the edge of a higher box lying "
             "over the face, its side seen as a band, has the face on one side only.",
             schema::range(0.0, 0.1));
+    v.field("max_light_rise", max_light_rise,
+            "A colour line (min_colour_valley) whose grey is more than this many levels lighter than both its "
+            "sides is print (a white line, a light band's edge), not a seam: the gap between two boxes is lit "
+            "less than the tops beside it; seams between pressed boxes measured up to 12-18 lighter (the floor "
+            "through the gap). 255 = not checked.",
+            schema::range(0.0, 255.0));
   }
 };
 
