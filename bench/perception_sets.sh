@@ -35,7 +35,8 @@ out=$1; shift
 # tuned on later in it; 601 and up checked those, 701 and up the last of them;
 # 801 and up were first rendered in the thirteenth session, to check its changes,
 # and tuned on in the fourteenth; 901 and up checked the fourteenth's changes;
-# 1001 and up were rendered at its end, to measure them once more.
+# 1001 and up were rendered at its end, to measure them once more; 1101 and up were
+# rendered in the fifteenth session to check its seam rule.
 declare -A flags=(
   [cluttered]="--scene cluttered --frames 2"
   [adjacent]="--scene adjacent --frames 2"
@@ -56,6 +57,8 @@ declare -A flags=(
   [fresh5-adjacent]="--scene adjacent --frames 1"
   [fresh6-cluttered]="--scene cluttered --frames 1"
   [fresh6-adjacent]="--scene adjacent --frames 1"
+  [fresh7-cluttered]="--scene cluttered --frames 1"
+  [fresh7-adjacent]="--scene adjacent --frames 1"
 )
 declare -A seeds=(
   [cluttered]="11 13" [adjacent]="11 21" [adjacent-avg4]="11 21"
@@ -65,10 +68,11 @@ declare -A seeds=(
   [fresh4-cluttered]="801 832" [fresh4-adjacent]="801 816"
   [fresh5-cluttered]="901 932" [fresh5-adjacent]="901 916"
   [fresh6-cluttered]="1001 1032" [fresh6-adjacent]="1001 1016"
+  [fresh7-cluttered]="1101 1132" [fresh7-adjacent]="1101 1116"
 )
 order=(cluttered adjacent adjacent-avg4 heldout-cluttered heldout-adjacent heldout-stacked tilted noise-1.5 noise-2
   fresh-cluttered fresh-adjacent fresh2-cluttered fresh3-cluttered fresh4-cluttered fresh4-adjacent
-  fresh5-cluttered fresh5-adjacent fresh6-cluttered fresh6-adjacent)
+  fresh5-cluttered fresh5-adjacent fresh6-cluttered fresh6-adjacent fresh7-cluttered fresh7-adjacent)
 sets=("$@")
 [[ ${#sets[@]} -eq 0 ]] && sets=("${order[@]}")
 for set in "${sets[@]}"; do
