@@ -3,6 +3,8 @@
 // lines projected from the face's plane (edge fit, seam search).
 
 #include <array>
+#include <cstdint>
+#include <cstring>
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/hal/intrin.hpp>
@@ -35,7 +37,10 @@ inline bool colour_at(const cv::Mat& bgr, const cv::Point2d& uv, std::array<floa
   // read as four bytes, the last one the next pixel's: not at the row's last two pixels.
   if (u0 + 2 < bgr.cols) {
     const auto load = [](const cv::Vec3b* pixel) {
-      return cv::v_cvt_f32(cv::v_reinterpret_as_s32(cv::v_load_expand_q(pixel->val)));
+      // Copied to an aligned buffer first: OpenCV's load reads the four bytes as one int.
+      alignas(4) std::array<std::uint8_t, 4> four{};
+      std::memcpy(four.data(), reinterpret_cast<const std::uint8_t*>(pixel), four.size());
+      return cv::v_cvt_f32(cv::v_reinterpret_as_s32(cv::v_load_expand_q(four.data())));
     };
     const cv::v_float32x4 left_weight = cv::v_setall_f32(1.0f - fu), right_weight = cv::v_setall_f32(fu);
     const cv::v_float32x4 upper = left_weight * load(top) + right_weight * load(top + 1);
