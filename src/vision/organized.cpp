@@ -1112,10 +1112,13 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
   // channel where they differ most, darker or brighter than both, scaled to the grey threshold:
   // the gap between two boxes pressed together can show the floor, as bright as the boxes but of
   // another hue; the edge of a tape or a print, one side's colour running on, differs from one
-  // side only. -inf where neither reaches min_valley or a sample is off the image.
-  const double not_a_valley = -std::numeric_limits<double>::infinity();
+  // side only. Kept as each line's row of valleys, 0 where neither reaches min_valley or a sample
+  // is off the image, and a row of flags, 1 where there is one: a slope's seen lines and valley
+  // sums then come from shifted rows added whole (contiguous, vectorised), the candidates' counts
+  // of changes from a second look at the few lines that pass.
   const auto colour_scale = static_cast<float>(options_.min_valley / options_.min_colour_valley);
-  std::vector<double> valleys(samples, not_a_valley);
+  std::vector<double> valleys(samples, 0.0);
+  std::vector<int> has_valley(samples, 0);
   std::vector<float> line_contrast(static_cast<std::size_t>(steps));
   for (int line = 0; line < kLines; ++line) {
     const auto first_sample = static_cast<std::size_t>(line * steps);
@@ -1159,9 +1162,11 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
       const auto light_rise = static_cast<double>(lightest - std::max(left, right));
       if (valley >= options_.min_valley) {
         valleys[i] = valley;
+        has_valley[i] = 1;
       } else if (colour_valley >= options_.min_valley && light_rise <= options_.max_light_rise &&
                  face_on_both_sides(line, at)) {
         valleys[i] = colour_valley;
+        has_valley[i] = 1;
       }
     }
   }
@@ -1194,17 +1199,6 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
       on_both_sides[static_cast<std::size_t>(line * steps + at)] = std::min(before, after);
     }
   }
-  // Each line's valleys with 0 where there is none, and 1 where there is one: a slope's seen lines
-  // and valley sums then come from shifted rows added whole (contiguous, vectorised), the
-  // candidates' counts of changes from a second look at the few lines that pass.
-  std::vector<double> valley_or_zero(samples, 0.0);
-  std::vector<int> has_valley(samples, 0);
-  for (std::size_t i = 0; i < samples; ++i) {
-    if (valleys[i] != not_a_valley) {
-      valley_or_zero[i] = valleys[i];
-      has_valley[i] = 1;
-    }
-  }
   std::vector<double> depth_sums(static_cast<std::size_t>(steps));
   std::vector<int> seen_counts(static_cast<std::size_t>(steps));
   std::array<int, kLines> near_changes{};
@@ -1225,8 +1219,8 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
       const int lo = std::max(margin, offset - line_shift);
       const int hi = std::min(steps - margin, steps - offset - line_shift);
       const std::size_t row = static_cast<std::size_t>(line * steps);
-      detail::add_shifted_row(valley_or_zero.data() + row, has_valley.data() + row, line_shift, lo, hi,
-                              depth_sums.data(), seen_counts.data());
+      detail::add_shifted_row(valleys.data() + row, has_valley.data() + row, line_shift, lo, hi, depth_sums.data(),
+                              seen_counts.data());
     }
     for (int k = margin; k < steps - margin; ++k) {
       const int seen = seen_counts[static_cast<std::size_t>(k)];
