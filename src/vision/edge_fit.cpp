@@ -541,7 +541,6 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
   // Sides 0/1: u = +-half[0] (running along y); sides 2/3: v = +-half[1] (running along x).
   std::array<SideLine, 4> sides;
   std::vector<float> strength;
-  std::vector<int> clear_flags;
   std::vector<double> along_m;
   std::vector<std::array<float, 3>> colours(static_cast<std::size_t>(span + 2));
   for (int side = 0; side < 4; ++side) {
@@ -552,7 +551,6 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
     const double half_along = half[static_cast<std::size_t>(1 - axis)] * 0.9;
     const int lines = std::max(4, static_cast<int>(2.0 * half_along / options_.sample_spacing_m));
     strength.assign(static_cast<std::size_t>(lines * span), 0.0f);
-    clear_flags.assign(static_cast<std::size_t>(lines * span), 0);  // 1 where the strength is a clear edge's
     along_m.assign(static_cast<std::size_t>(lines), 0.0);
     std::vector<bool> line_ok(static_cast<std::size_t>(lines), false);
     for (int j = 0; j < lines; ++j) {
@@ -576,9 +574,7 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
         const auto& a = colours[static_cast<std::size_t>(i)];
         const auto& b = colours[static_cast<std::size_t>(i + 2)];
         const float change = std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]);
-        const float capped = std::min(change, static_cast<float>(cap));
-        strength[static_cast<std::size_t>(j * span + i)] = capped;
-        clear_flags[static_cast<std::size_t>(j * span + i)] = static_cast<double>(capped) >= 0.5 * cap ? 1 : 0;
+        strength[static_cast<std::size_t>(j * span + i)] = std::min(change, static_cast<float>(cap));
       }
     }
     const int usable = static_cast<int>(std::count(line_ok.begin(), line_ok.end(), true));
@@ -594,8 +590,9 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
     for (int j = 0; j < lines; ++j) {
       if (line_ok[static_cast<std::size_t>(j)]) used_lines.push_back(j);
     }
-    // Prefix sums of the strengths and clear flags over the usable lines, row by row: the lines a
-    // slope shifts alike (a run of neighbours) are then added as one difference of two rows.
+    // Prefix sums over the usable lines, row by row, of the strengths and of the clear edges (half
+    // the cap or more): the lines a slope shifts alike (a run of neighbours) are then added as one
+    // difference of two rows.
     const auto used = used_lines.size();
     std::vector<double> prefix_strength((used + 1) * static_cast<std::size_t>(span), 0.0);
     std::vector<int> prefix_clear((used + 1) * static_cast<std::size_t>(span), 0);
@@ -603,8 +600,9 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
       const auto row = static_cast<std::size_t>(used_lines[k] * span);
       const std::size_t below = k * static_cast<std::size_t>(span), above = below + static_cast<std::size_t>(span);
       for (std::size_t i = 0; i < static_cast<std::size_t>(span); ++i) {
-        prefix_strength[above + i] = prefix_strength[below + i] + static_cast<double>(strength[row + i]);
-        prefix_clear[above + i] = prefix_clear[below + i] + clear_flags[row + i];
+        const auto value = static_cast<double>(strength[row + i]);
+        prefix_strength[above + i] = prefix_strength[below + i] + value;
+        prefix_clear[above + i] = prefix_clear[below + i] + (value >= 0.5 * cap ? 1 : 0);
       }
     }
     const auto offsets_for = [&](double slope) {
