@@ -56,4 +56,7 @@ inline bool colour_at(const cv::Mat& bgr, const cv::Point2d& uv, std::array<floa
   return true;
 }
 
+/// The grey level of a B, G, R colour: the three channels' mean, as the seam reads compare them.
+inline float grey_of(const std::array<float, 3>& colour) { return (colour[0] + colour[1] + colour[2]) / 3.0f; }
+
 }  // namespace binpick::vision::detail

@@ -1048,10 +1048,10 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
         const auto i = static_cast<std::size_t>(line * steps + k);
         if (const auto colour = read(k, 0.0)) {
           for (std::size_t ch = 0; ch < 3; ++ch) channels[ch][i] = (*colour)[ch];
-          greys[i] = ((*colour)[0] + (*colour)[1] + (*colour)[2]) / 3.0f;
+          greys[i] = detail::grey_of(*colour);
         }
         if (k + 1 >= steps) continue;
-        if (const auto colour = read(k, 0.5)) mid_greys[i] = ((*colour)[0] + (*colour)[1] + (*colour)[2]) / 3.0f;
+        if (const auto colour = read(k, 0.5)) mid_greys[i] = detail::grey_of(*colour);
       }
     }
   }
@@ -1420,7 +1420,7 @@ double seam_share_along(const OrganizedCloud& cloud, const cv::Mat& mask, cv::Po
       const double offset = (static_cast<double>(k) - 12.0) * 0.5 * kMm;
       read = project_to_rgb(rgb, T_rgb_base, p + across * offset, uv) &&
              detail::colour_at(bgr, cv::Point2d(uv.x(), uv.y()), colour);
-      grey[k] = (colour[0] + colour[1] + colour[2]) / 3.0f;
+      grey[k] = detail::grey_of(colour);
     }
     if (!read) continue;
     ++samples;
