@@ -94,16 +94,18 @@ namespace {
 /// all; after this filter a few hundred remain and the hull is the same.
 std::vector<cv::Point2f> hull_candidates(const std::vector<cv::Point2f>& points) {
   if (points.size() < 64) return points;
-  // Extremes in counter-clockwise order: +x, +x+y, +y, -x+y, -x, -x-y, -y, +x-y.
-  constexpr double kDirections[8][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+  // Extremes in counter-clockwise order: +x, +x+y, +y, -x+y, -x, -x-y, -y, +x-y (the first point
+  // of the highest score along each; the sums of two floats are exact in double).
   std::array<cv::Point2f, 8> extreme;
   std::array<double, 8> best;
   best.fill(-std::numeric_limits<double>::infinity());
   for (const cv::Point2f& p : points) {
+    const auto x = static_cast<double>(p.x);
+    const auto y = static_cast<double>(p.y);
+    const std::array<double, 8> score = {x, x + y, y, y - x, -x, -(x + y), -y, x - y};
     for (std::size_t d = 0; d < 8; ++d) {
-      const double score = kDirections[d][0] * static_cast<double>(p.x) + kDirections[d][1] * static_cast<double>(p.y);
-      if (score > best[d]) {
-        best[d] = score;
+      if (score[d] > best[d]) {
+        best[d] = score[d];
         extreme[d] = p;
       }
     }
@@ -113,13 +115,22 @@ std::vector<cv::Point2f> hull_candidates(const std::vector<cv::Point2f>& points)
     if (polygon.empty() || (p != polygon.back() && p != polygon.front())) polygon.push_back(p);
   }
   if (polygon.size() < 3) return points;
+  // Each side as its start and direction, so that a point's test is one cross product per side.
+  struct Side {
+    double x, y, dx, dy;
+  };
+  std::vector<Side> sides;
+  sides.reserve(polygon.size());
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const cv::Point2d a = polygon[i];
+    const cv::Point2d b = polygon[(i + 1) % polygon.size()];
+    sides.push_back({a.x, a.y, b.x - a.x, b.y - a.y});
+  }
   const auto strictly_inside = [&](const cv::Point2f& p) {
-    for (std::size_t i = 0; i < polygon.size(); ++i) {
-      const cv::Point2d a = polygon[i];
-      const cv::Point2d b = polygon[(i + 1) % polygon.size()];
-      const cv::Point2d q = p;
-      const double cross = (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x);
-      if (cross <= 0.0) return false;
+    const auto x = static_cast<double>(p.x);
+    const auto y = static_cast<double>(p.y);
+    for (const Side& side : sides) {
+      if (side.dx * (y - side.y) - side.dy * (x - side.x) <= 0.0) return false;
     }
     return true;
   };
