@@ -28,13 +28,15 @@ WallMultipathCorrector::WallMultipathCorrector(const CellCalibration& calibratio
     bias_lut_[i] = static_cast<float>(options.wall_bias_mm * 0.001 * std::exp(-static_cast<double>(i) / 200.0));
   }
   bias_lut_.back() = 0.0f;
-  rays_.resize(static_cast<std::size_t>(depth.width) * static_cast<std::size_t>(depth.height));
-  ray_lengths_.resize(rays_.size());
+  bin_rays_.resize(static_cast<std::size_t>(depth.width) * static_cast<std::size_t>(depth.height));
+  ray_lengths_.resize(bin_rays_.size());
   for (int v = 0; v < depth.height; ++v) {
     for (int u = 0; u < depth.width; ++u) {
       const std::size_t i = static_cast<std::size_t>(v * depth.width + u);
-      rays_[i] = depth.unproject({u, v}).cast<float>();
-      ray_lengths_[i] = rays_[i].norm();
+      const Eigen::Vector3f ray = depth.unproject({u, v}).cast<float>();
+      // Turned once here: a point of depth z lies at bin_rays_[i] * z + bin_translation_.
+      bin_rays_[i] = bin_rotation_ * ray;
+      ray_lengths_[i] = ray.norm();
     }
   }
 }
@@ -53,7 +55,8 @@ double WallMultipathCorrector::range_bias_m(const Eigen::Vector3d& p_depth) cons
 }
 
 int WallMultipathCorrector::correct(cv::Mat& depth_m) const {
-  if (!enabled_ || depth_m.type() != CV_32FC1 || static_cast<std::size_t>(depth_m.total()) != rays_.size()) return 0;
+  if (!enabled_ || depth_m.type() != CV_32FC1 || static_cast<std::size_t>(depth_m.total()) != bin_rays_.size())
+    return 0;
   std::vector<int> changed(static_cast<std::size_t>(depth_m.rows), 0);
   detail::for_each_index(depth_m.rows, [&](int v) {
     auto* row = depth_m.ptr<float>(v);
@@ -61,7 +64,7 @@ int WallMultipathCorrector::correct(cv::Mat& depth_m) const {
       const float z = row[u];
       if (!(z > 0.0f)) continue;
       const std::size_t i = static_cast<std::size_t>(v * depth_m.cols + u);
-      const std::optional<float> bias = bias_in_bin(bin_rotation_ * (rays_[i] * z) + bin_translation_);
+      const std::optional<float> bias = bias_in_bin(bin_rays_[i] * z + bin_translation_);
       if (!bias) continue;
       // The bias lies along the ray: depth shrinks by range bias / |ray|.
       row[u] = z - *bias / ray_lengths_[i];

@@ -63,10 +63,10 @@ class WallMultipathCorrector {
   float half_length_m_ = 0.0f;
   float half_width_m_ = 0.0f;
   float rim_height_m_ = 0.0f;
-  float inverse_lut_step_ = 0.0f;      ///< table entries per metre of distance to the wall
-  std::vector<float> bias_lut_;        ///< range bias (m) against the distance to the wall
-  std::vector<Eigen::Vector3f> rays_;  ///< per depth pixel, the ray at z = 1
-  std::vector<float> ray_lengths_;     ///< |ray|: range per unit of depth
+  float inverse_lut_step_ = 0.0f;          ///< table entries per metre of distance to the wall
+  std::vector<float> bias_lut_;            ///< range bias (m) against the distance to the wall
+  std::vector<Eigen::Vector3f> bin_rays_;  ///< per depth pixel, its ray at z = 1 turned into the bin frame
+  std::vector<float> ray_lengths_;         ///< |ray|: range per unit of depth
 };
 
 /// What the floor of an empty bin says about the multipath (fit_wall_multipath).
