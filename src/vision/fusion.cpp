@@ -27,10 +27,15 @@ Fusion::Fusion(const CellCalibration& calibration) : calibration_(calibration) {
   if (depth.width <= 0 || depth.height <= 0 || depth.fx <= 0.0 || depth.fy <= 0.0) {
     throw std::invalid_argument("fusion: the calibration has no usable depth intrinsics (depth.width/height/K)");
   }
-  rays_.resize(static_cast<std::size_t>(depth.width) * static_cast<std::size_t>(depth.height));
+  const auto n = static_cast<std::size_t>(depth.width) * static_cast<std::size_t>(depth.height);
+  base_rays_.resize(n);
+  rgb_rays_.resize(n);
   for (int v = 0; v < depth.height; ++v) {
     for (int u = 0; u < depth.width; ++u) {
-      rays_[static_cast<std::size_t>(v * depth.width + u)] = depth.unproject({u, v});
+      const Eigen::Vector3d ray = depth.unproject({u, v});
+      const auto i = static_cast<std::size_t>(v * depth.width + u);
+      base_rays_[i] = calibration_.T_base_depth.linear() * ray;
+      rgb_rays_[i] = calibration_.T_rgb_depth.linear() * ray;
     }
   }
 }
@@ -40,7 +45,7 @@ OrganizedCloud Fusion::fuse(const cv::Mat& depth_m, const cv::Mat& bgr, const cv
   OrganizedCloud cloud;
   cloud.width = calibration_.depth.width;
   cloud.height = calibration_.depth.height;
-  const std::size_t n = rays_.size();
+  const std::size_t n = base_rays_.size();
   const float nan = std::numeric_limits<float>::quiet_NaN();
   cloud.points.assign(n, Eigen::Vector3f(nan, nan, nan));
   cloud.rgb_pixels.assign(n, cv::Point2f(-1.0f, -1.0f));
@@ -49,18 +54,17 @@ OrganizedCloud Fusion::fuse(const cv::Mat& depth_m, const cv::Mat& bgr, const cv
   if (depth_m.type() != CV_32FC1 || depth_m.cols != cloud.width || depth_m.rows != cloud.height) return cloud;
   const bool have_rgb = !bgr.empty() && bgr.type() == CV_8UC3 && rgb.fx > 0.0;
   const bool have_labels = have_rgb && labels.type() == CV_32SC1 && labels.size() == bgr.size();
-  const Transform& T_rgb_depth = calibration_.T_rgb_depth;
-  const Transform& T_base_depth = calibration_.T_base_depth;
+  const Eigen::Vector3d base_origin = calibration_.T_base_depth.translation();
+  const Eigen::Vector3d rgb_origin = calibration_.T_rgb_depth.translation();
   detail::for_each_index(cloud.height, [&](int v) {
     const float* row = depth_m.ptr<float>(v);
     for (int u = 0; u < cloud.width; ++u) {
       const float z = row[u];
       if (!(z > 0.0f)) continue;
       const std::size_t i = static_cast<std::size_t>(v * cloud.width + u);
-      const Eigen::Vector3d p_depth = rays_[i] * static_cast<double>(z);
-      cloud.points[i] = (T_base_depth * p_depth).cast<float>();
+      cloud.points[i] = (base_rays_[i] * static_cast<double>(z) + base_origin).cast<float>();
       if (!have_rgb) continue;
-      const Eigen::Vector3d p_rgb = T_rgb_depth * p_depth;
+      const Eigen::Vector3d p_rgb = rgb_rays_[i] * static_cast<double>(z) + rgb_origin;
       if (p_rgb.z() <= 0.0) continue;
       const Eigen::Vector2d pixel = rgb.project(p_rgb);
       const int pu = static_cast<int>(std::lround(pixel.x()));

@@ -48,7 +48,8 @@ cv::Mat depth_to_metres(const cv::Mat& depth_counts, double depth_unit_m, const 
 
 class Fusion {
  public:
-  /// Precomputes the depth rays; throws std::invalid_argument when the calibration has no depth camera.
+  /// Precomputes the depth rays in the base and RGB frames; throws std::invalid_argument when the calibration has no
+  /// depth camera.
   explicit Fusion(const CellCalibration& calibration);
 
   /// `depth_m` is CV_32FC1 metres at the depth resolution (0 = none). `bgr` may be
@@ -59,7 +60,10 @@ class Fusion {
 
  private:
   CellCalibration calibration_;
-  std::vector<Eigen::Vector3d> rays_;  ///< per depth pixel, the ray at z = 1 in the depth frame
+  /// Per depth pixel, its ray at z = 1 turned into the base and the RGB camera frames: a reading z
+  /// lies at ray * z + the frame's translation of the depth camera.
+  std::vector<Eigen::Vector3d> base_rays_;
+  std::vector<Eigen::Vector3d> rgb_rays_;
 };
 
 }  // namespace binpick::vision
