@@ -498,16 +498,19 @@ std::vector<Eigen::Vector3f> OrganizedNormals::compute(const OrganizedCloud& clo
   }
   std::vector<Eigen::Vector3f> smoothed(cloud.size(), Eigen::Vector3f(nan, nan, nan));
   detail::for_each_index(cloud.height, [&](int v) {
+    const int vv_begin = std::max(v - 1, 0), vv_end = std::min(v + 1, cloud.height - 1);
     for (int u = 0; u < cloud.width; ++u) {
       const auto i = static_cast<std::size_t>(cloud.index(u, v));
       if (!finite(raw[i])) continue;
+      const float here = range[i];
       Eigen::Vector3f sum = Eigen::Vector3f::Zero();
       // The 3 x 3 neighbourhood clipped to the grid, row by row.
-      const int vv_end = std::min(v + 1, cloud.height - 1), uu_end = std::min(u + 1, cloud.width - 1);
-      for (int vv = std::max(v - 1, 0); vv <= vv_end; ++vv) {
-        for (int uu = std::max(u - 1, 0); uu <= uu_end; ++uu) {
-          const auto j = static_cast<std::size_t>(cloud.index(uu, vv));
-          if (continuous_at(i, j)) sum += raw[j];
+      const int uu_begin = std::max(u - 1, 0), uu_end = std::min(u + 1, cloud.width - 1);
+      for (int vv = vv_begin; vv <= vv_end; ++vv) {
+        const float* range_row = range.data() + static_cast<std::ptrdiff_t>(vv) * cloud.width;
+        const Eigen::Vector3f* normal_row = raw.data() + static_cast<std::ptrdiff_t>(vv) * cloud.width;
+        for (int uu = uu_begin; uu <= uu_end; ++uu) {
+          if (std::abs(here - range_row[uu]) < jump) sum += normal_row[uu];
         }
       }
       smoothed[i] = sum.normalized();
