@@ -45,6 +45,7 @@ Eigen::Vector2d intersect(double a0, double a1, double b0, double b1) {
 struct WeightedPoint {
   Eigen::Vector3d p;
   double w;
+  Eigen::Vector3d in_depth;  ///< p in the depth camera's frame, for the inverse-depth fit
 };
 
 /// Weighted least-squares plane, and what the fit knows of its own tilt error.
@@ -68,7 +69,7 @@ struct PlaneSums {
   Eigen::Matrix3d rays = Eigen::Matrix3d::Zero();            ///< normal equations of the inverse-depth fit
   Eigen::Vector3d rays_rhs = Eigen::Vector3d::Zero();
 
-  void add(const WeightedPoint& q, const Eigen::Vector3d& origin, const Transform& T_depth_base) {
+  void add(const WeightedPoint& q, const Eigen::Vector3d& origin) {
     const Eigen::Vector3d d = q.p - origin;
     ++count;
     weight += q.w;
@@ -76,7 +77,7 @@ struct PlaneSums {
     weighted_outer += q.w * d * d.transpose();
     plain += d;
     plain_outer += d * d.transpose();
-    const Eigen::Vector3d c = T_depth_base * q.p;
+    const Eigen::Vector3d& c = q.in_depth;
     if (c.z() <= 0.0) return;
     const Eigen::Vector3d ray(c.x() / c.z(), c.y() / c.z(), 1.0);
     const double z2 = c.z() * c.z();
@@ -156,7 +157,7 @@ WeightedPlane weighted_plane(const std::vector<WeightedPoint>& points, const Eig
   if (points.empty()) return {};
   const Eigen::Vector3d origin = points.front().p;
   PlaneSums sums;
-  for (const auto& q : points) sums.add(q, origin, T_depth_base);
+  for (const auto& q : points) sums.add(q, origin);
   return plane_from_sums(sums, origin, up, T_depth_base);
 }
 
@@ -210,7 +211,7 @@ double fold_deg(const std::vector<WeightedPoint>& points, const WeightedPlane& w
   const Eigen::Vector3d& n = whole.plane.normal;
   const Eigen::Vector3d origin = points.front().p;
   PlaneSums all;
-  for (const auto& q : points) all.add(q, origin, T_depth_base);
+  for (const auto& q : points) all.add(q, origin);
   double fold = 0.0;
   std::vector<double> along(points.size());
   std::vector<std::size_t> order(points.size());
@@ -232,7 +233,7 @@ double fold_deg(const std::vector<WeightedPoint>& points, const WeightedPlane& w
     PlaneSums low;
     std::size_t taken = 0;
     for (const std::size_t low_count : low_counts) {
-      for (; taken < low_count; ++taken) low.add(points[order[taken]], origin, T_depth_base);
+      for (; taken < low_count; ++taken) low.add(points[order[taken]], origin);
       const PlaneSums high = all.minus(low);
       if (low.count < kMinPart || high.count < kMinPart) continue;
       const WeightedPlane a = plane_from_sums(low, origin, n, T_depth_base);
@@ -799,7 +800,7 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
           ++sunken;
         } else {
           const double w = weighted ? std::max(1.0, static_cast<double>(amplitude.at<std::uint16_t>(y, x))) : 1.0;
-          inside.push_back({p, w});
+          inside.push_back({p, w, T_depth_base_ * p});
         }
       }
     }
