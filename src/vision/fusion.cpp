@@ -9,14 +9,17 @@
 namespace binpick::vision {
 
 cv::Mat depth_to_metres(const cv::Mat& depth_counts, double depth_unit_m, const DepthRangeOptions& options) {
-  cv::Mat out(depth_counts.size(), CV_32FC1, cv::Scalar(0.0f));
-  if (depth_counts.empty() || depth_counts.type() != CV_16UC1) return out;
+  if (depth_counts.empty() || depth_counts.type() != CV_16UC1) {
+    return cv::Mat(depth_counts.size(), CV_32FC1, cv::Scalar(0.0f));
+  }
+  cv::Mat out(depth_counts.size(), CV_32FC1);
   for (int v = 0; v < depth_counts.rows; ++v) {
     const auto* in = depth_counts.ptr<std::uint16_t>(v);
     auto* row = out.ptr<float>(v);
+    // Every pixel written, without a branch (vectorised): 0 where there is no usable reading.
     for (int u = 0; u < depth_counts.cols; ++u) {
       const double z = in[u] * depth_unit_m;
-      if (in[u] != 0 && z >= options.min_m && z <= options.max_m) row[u] = static_cast<float>(z);
+      row[u] = in[u] != 0 && z >= options.min_m && z <= options.max_m ? static_cast<float>(z) : 0.0f;
     }
   }
   return out;
