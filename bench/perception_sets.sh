@@ -59,6 +59,8 @@ declare -A flags=(
   [fresh6-adjacent]="--scene adjacent --frames 1"
   [fresh7-cluttered]="--scene cluttered --frames 1"
   [fresh7-adjacent]="--scene adjacent --frames 1"
+  [fresh8-cluttered]="--scene cluttered --frames 1"
+  [fresh8-adjacent]="--scene adjacent --frames 1"
 )
 declare -A seeds=(
   [cluttered]="11 13" [adjacent]="11 21" [adjacent-avg4]="11 21"
@@ -69,10 +71,12 @@ declare -A seeds=(
   [fresh5-cluttered]="901 932" [fresh5-adjacent]="901 916"
   [fresh6-cluttered]="1001 1032" [fresh6-adjacent]="1001 1016"
   [fresh7-cluttered]="1101 1132" [fresh7-adjacent]="1101 1116"
+  [fresh8-cluttered]="1201 1232" [fresh8-adjacent]="1201 1216"
 )
 order=(cluttered adjacent adjacent-avg4 heldout-cluttered heldout-adjacent heldout-stacked tilted noise-1.5 noise-2
   fresh-cluttered fresh-adjacent fresh2-cluttered fresh3-cluttered fresh4-cluttered fresh4-adjacent
-  fresh5-cluttered fresh5-adjacent fresh6-cluttered fresh6-adjacent fresh7-cluttered fresh7-adjacent)
+  fresh5-cluttered fresh5-adjacent fresh6-cluttered fresh6-adjacent fresh7-cluttered fresh7-adjacent
+  fresh8-cluttered fresh8-adjacent)
 sets=("$@")
 [[ ${#sets[@]} -eq 0 ]] && sets=("${order[@]}")
 for set in "${sets[@]}"; do
