@@ -520,6 +520,20 @@ perception:
       # boxes is lit less than the tops beside it; seams between pressed boxes measured up to 12-18
       # lighter (the floor through the gap). 255 = not checked. [0 to 255]
       max_light_rise: 25
+      # Once a face is cut, each cut between two parts is read again over their common side, end to
+      # end (31 lines across it, the line's slope searched within max_slope_deg): seen (min_valley
+      # or min_colour_valley within 2 mm) on fewer than this share of the lines and no darker than
+      # recheck_dark_ratio, the cut was print and the parts are joined again. The gap between two
+      # boxes runs along their whole common side (0.94-1.00 of the lines on most seams of the
+      # simulated adjacent sets, down to 0.68 where print runs along it), print inside one box
+      # rarely does (0.32-0.77): 0.8 stopped more print cuts on the sets it was measured on and lost
+      # seams on unseen ones, 0.6 none. 0 = never joined. [0 to 1]
+      recheck_share: 0.6
+      # The darkest grey within 1.5 mm of the cut over the grey 4-10 mm to its darker side (the
+      # lines' median profile): a gap between boxes is dark (0.15-0.52 there), a print edge is not
+      # (0.79-1.2). A cut read above this ratio and on fewer than recheck_share of the lines is
+      # joined again. [0 to 10]
+      recheck_dark_ratio: 0.6
     # Face rectangles snapped to the box edges in the RGB image, plane refitted inside.
     edge_fit:
       # Snap each face rectangle to the box edges in the RGB image and refit its plane.

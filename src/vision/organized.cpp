@@ -1308,7 +1308,222 @@ std::vector<Face> SeamSplitter::split(const Face& face, const cv::Mat& bgr) cons
       todo.emplace_back(std::move(part), cuts + 1);
     }
   }
+  if (done.size() > 1) join_print_cuts(face, bgr, done);
   return done;
+}
+
+SeamSplitter::CutReading SeamSplitter::read_cut(const Face& face, const cv::Mat& bgr, int axis, double position,
+                                                double from, double to) const {
+  // Lines across the cut every 0.25 mm, 24 mm to each side: room for the slope's shift at the ends
+  // of a long side and for the sides read 4-10 mm beyond.
+  constexpr int kLines = 31;
+  constexpr double kStep = 0.00025;
+  constexpr int kHalf = 96;
+  constexpr int kSamples = 2 * kHalf + 1;
+  constexpr int kKnot = 16;  // projected every 4 mm, straight between
+  const Eigen::Vector3d a = face.T_base_face.linear().col(axis);
+  const Eigen::Vector3d b = face.T_base_face.linear().col(1 - axis);
+  const Eigen::Vector3d c = face.T_base_face.translation();
+  std::array<std::vector<float>, 3> channels;
+  for (auto& channel : channels) channel.assign(static_cast<std::size_t>(kLines * kSamples), 0.0f);
+  std::vector<float> greys(static_cast<std::size_t>(kLines * kSamples), -1.0f);
+  std::array<double, kLines> line_at{};
+  for (int line = 0; line < kLines; ++line) {
+    const double s = from + (to - from) * line / (kLines - 1);
+    line_at[static_cast<std::size_t>(line)] = s;
+    for (int k0 = 0; k0 + 1 < kSamples; k0 += kKnot) {
+      const int k1 = std::min(k0 + kKnot, kSamples - 1);
+      Eigen::Vector2d uv0, uv1;
+      if (!project_to_rgb(calibration_.rgb, T_rgb_base_, c + a * (position + (k0 - kHalf) * kStep) + b * s, uv0) ||
+          !project_to_rgb(calibration_.rgb, T_rgb_base_, c + a * (position + (k1 - kHalf) * kStep) + b * s, uv1)) {
+        continue;
+      }
+      for (int k = k0; k <= k1; ++k) {
+        const Eigen::Vector2d uv = uv0 + (uv1 - uv0) * (static_cast<double>(k - k0) / (k1 - k0));
+        std::array<float, 3> colour;
+        if (!detail::colour_at(bgr, cv::Point2d(uv.x(), uv.y()), colour)) continue;
+        const auto i = static_cast<std::size_t>(line * kSamples + k);
+        for (std::size_t ch = 0; ch < 3; ++ch) channels[ch][i] = colour[ch];
+        greys[i] = detail::grey_of(colour);
+      }
+    }
+  }
+  // Where each line sees a seam: darker than both sides (valley_offset_m out) by min_valley, or one
+  // channel darker or brighter than both by min_colour_valley, the centre within 0.5 mm; as prefix counts.
+  const int offset = static_cast<int>(std::lround(options_.valley_offset_m / kStep));
+  constexpr int kCentre = 2;
+  std::vector<int> seen_before(static_cast<std::size_t>(kLines * (kSamples + 1)), 0);
+  for (int line = 0; line < kLines; ++line) {
+    const float* grey = &greys[static_cast<std::size_t>(line * kSamples)];
+    int* count = &seen_before[static_cast<std::size_t>(line * (kSamples + 1))];
+    for (int k = 0; k < kSamples; ++k) {
+      bool sees = false;
+      if (k - offset >= 0 && k + offset < kSamples && grey[k - offset] >= 0.0f && grey[k + offset] >= 0.0f) {
+        float darkest = 255.0f;
+        bool whole = true;
+        for (int j = std::max(0, k - kCentre); j <= std::min(kSamples - 1, k + kCentre); ++j) {
+          whole = whole && grey[j] >= 0.0f;
+          darkest = std::min(darkest, grey[j]);
+        }
+        if (whole) {
+          sees = static_cast<double>(std::min(grey[k - offset], grey[k + offset]) - darkest) >= options_.min_valley;
+          for (std::size_t ch = 0; ch < 3 && !sees; ++ch) {
+            const float* x = &channels[ch][static_cast<std::size_t>(line * kSamples)];
+            float low = 255.0f, high = 0.0f;
+            for (int j = std::max(0, k - kCentre); j <= std::min(kSamples - 1, k + kCentre); ++j) {
+              low = std::min(low, x[j]);
+              high = std::max(high, x[j]);
+            }
+            const float l = x[k - offset], r = x[k + offset];
+            const float contrast = std::max(std::min(l, r) - low, high - std::max(l, r));
+            sees = static_cast<double>(contrast) >= options_.min_colour_valley;
+          }
+        }
+      }
+      count[k + 1] = count[k] + (sees ? 1 : 0);
+    }
+  }
+  // The line through the cut that the most lines see within 2 mm: offset within 2 mm, slope within
+  // max_slope_deg (the cut was made square to the face's axis; the seam may cross it obliquely).
+  constexpr int kWindow = 8;
+  constexpr int kShiftMost = 24;
+  const double middle = (from + to) / 2.0;
+  const double half_span = std::max(std::abs(to - from) / 2.0, 1e-3);
+  const double slope_step = 2.0 * kStep / half_span;  // half a millimetre at the ends
+  const int slopes = static_cast<int>(std::floor(std::tan(options_.max_slope_deg * kDegToRad) / slope_step));
+  const auto centre_of = [&](int line, int shift, int slope) {
+    const double along = (line_at[static_cast<std::size_t>(line)] - middle) * slope * slope_step;
+    return kHalf + shift + static_cast<int>(std::lround(along / kStep));
+  };
+  int best_seen = -1, best_shift = 0, best_slope = 0;
+  for (int shift = -kShiftMost; shift <= kShiftMost; shift += 2) {
+    for (int slope = -slopes; slope <= slopes; ++slope) {
+      int seen = 0;
+      for (int line = 0; line < kLines; ++line) {
+        const int k = centre_of(line, shift, slope);
+        const int lo = std::clamp(k - kWindow, 0, kSamples), hi = std::clamp(k + kWindow + 1, 0, kSamples);
+        const int* count = &seen_before[static_cast<std::size_t>(line * (kSamples + 1))];
+        if (count[hi] > count[lo]) ++seen;
+      }
+      // Of equal counts, the line nearest the cut as made.
+      const bool nearer = std::abs(shift) + std::abs(slope) < std::abs(best_shift) + std::abs(best_slope);
+      if (seen > best_seen || (seen == best_seen && nearer)) {
+        best_seen = seen;
+        best_shift = shift;
+        best_slope = slope;
+      }
+    }
+  }
+  CutReading reading;
+  reading.share = static_cast<double>(best_seen) / kLines;
+  // The lines' median grey at each distance from that line; its darkest within 1.5 mm against its
+  // darker side, the median 4-10 mm out.
+  constexpr int kProfile = 40, kNear = 6, kSideFrom = 16;
+  std::vector<float> profile(2 * kProfile + 1, -1.0f);
+  std::vector<float> column;
+  for (int r = -kProfile; r <= kProfile; ++r) {
+    column.clear();
+    for (int line = 0; line < kLines; ++line) {
+      const int k = centre_of(line, best_shift, best_slope) + r;
+      if (k < 0 || k >= kSamples) continue;
+      const float grey = greys[static_cast<std::size_t>(line * kSamples + k)];
+      if (grey >= 0.0f) column.push_back(grey);
+    }
+    if (2 * static_cast<int>(column.size()) < kLines) continue;
+    const auto mid = column.begin() + static_cast<std::ptrdiff_t>(column.size() / 2);
+    std::nth_element(column.begin(), mid, column.end());
+    profile[static_cast<std::size_t>(r + kProfile)] = *mid;
+  }
+  const auto side_median = [&](int sign) {
+    column.clear();
+    for (int r = kSideFrom; r <= kProfile; ++r) {
+      const float grey = profile[static_cast<std::size_t>(sign * r + kProfile)];
+      if (grey >= 0.0f) column.push_back(grey);
+    }
+    if (column.empty()) return -1.0f;
+    const auto mid = column.begin() + static_cast<std::ptrdiff_t>(column.size() / 2);
+    std::nth_element(column.begin(), mid, column.end());
+    return *mid;
+  };
+  float darkest = 256.0f;
+  for (int r = -kNear; r <= kNear; ++r) {
+    const float grey = profile[static_cast<std::size_t>(r + kProfile)];
+    if (grey >= 0.0f) darkest = std::min(darkest, grey);
+  }
+  const float darker_side = std::min(side_median(-1), side_median(1));
+  // Unread, or a side black: nothing says it is dark, so the share alone decides.
+  reading.dark_ratio = darkest <= 255.0f && darker_side >= 1.0f ? static_cast<double>(darkest / darker_side) : 1.0;
+  return reading;
+}
+
+void SeamSplitter::join_print_cuts(const Face& face, const cv::Mat& bgr, std::vector<Face>& parts) const {
+  if (options_.recheck_share <= 0.0) return;
+  // Each part as a rectangle on the face's own axes: the parts of a cut share a side there.
+  const Eigen::Vector3d x0 = face.T_base_face.linear().col(0);
+  const Eigen::Vector3d y0 = face.T_base_face.linear().col(1);
+  const Eigen::Vector3d c0 = face.T_base_face.translation();
+  struct Span {
+    std::array<double, 2> lo, hi;  ///< along x0 and y0
+  };
+  const auto span_of = [&](const Face& part) {
+    const Eigen::Vector3d d = part.T_base_face.translation() - c0;
+    const bool turned = std::abs(part.T_base_face.linear().col(0).dot(x0)) < 0.5;
+    const double hx = (turned ? part.width_m : part.length_m) / 2.0;
+    const double hy = (turned ? part.length_m : part.width_m) / 2.0;
+    return Span{{d.dot(x0) - hx, d.dot(y0) - hy}, {d.dot(x0) + hx, d.dot(y0) + hy}};
+  };
+  constexpr double kSame = 1e-4;
+  bool joined = true;
+  while (joined && parts.size() > 1) {
+    joined = false;
+    for (std::size_t i = 0; i < parts.size() && !joined; ++i) {
+      for (std::size_t j = 0; j < parts.size() && !joined; ++j) {
+        if (i == j) continue;
+        const Span a = span_of(parts[i]), b = span_of(parts[j]);
+        for (int axis = 0; axis < 2 && !joined; ++axis) {
+          // b follows a along `axis`, and both have the same extent across it: their union is a rectangle.
+          const int other = 1 - axis;
+          if (std::abs(a.hi[static_cast<std::size_t>(axis)] - b.lo[static_cast<std::size_t>(axis)]) > kSame ||
+              std::abs(a.lo[static_cast<std::size_t>(other)] - b.lo[static_cast<std::size_t>(other)]) > kSame ||
+              std::abs(a.hi[static_cast<std::size_t>(other)] - b.hi[static_cast<std::size_t>(other)]) > kSame) {
+            continue;
+          }
+          const CutReading reading =
+              read_cut(face, bgr, axis, a.hi[static_cast<std::size_t>(axis)], a.lo[static_cast<std::size_t>(other)],
+                       a.hi[static_cast<std::size_t>(other)]);
+          if (reading.share >= options_.recheck_share || reading.dark_ratio <= options_.recheck_dark_ratio) continue;
+          // The union, as the split would have left it without this cut.
+          Span both = a;
+          both.hi[static_cast<std::size_t>(axis)] = b.hi[static_cast<std::size_t>(axis)];
+          const bool whole = std::abs(both.lo[0] + face.length_m / 2.0) < kSame &&
+                             std::abs(both.hi[0] - face.length_m / 2.0) < kSame &&
+                             std::abs(both.lo[1] + face.width_m / 2.0) < kSame &&
+                             std::abs(both.hi[1] - face.width_m / 2.0) < kSame;
+          Face merged = face;
+          if (!whole) {
+            merged.T_base_face.translation() =
+                c0 + x0 * ((both.lo[0] + both.hi[0]) / 2.0) + y0 * ((both.lo[1] + both.hi[1]) / 2.0);
+            double length = both.hi[0] - both.lo[0];
+            double width = both.hi[1] - both.lo[1];
+            if (width > length) {
+              std::swap(length, width);
+              merged.T_base_face.linear().col(0) = y0;
+              merged.T_base_face.linear().col(1) = face.T_base_face.linear().col(2).cross(y0);
+            }
+            merged.length_m = length;
+            merged.width_m = width;
+            merged.support = parts[i].support;
+            merged.support.insert(merged.support.end(), parts[j].support.begin(), parts[j].support.end());
+            merged.mask_rgb_polygon.clear();
+            merged.rgb_outline = true;
+          }
+          parts[std::min(i, j)] = std::move(merged);
+          parts.erase(parts.begin() + static_cast<std::ptrdiff_t>(std::max(i, j)));
+          joined = true;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace binpick::vision

@@ -259,6 +259,26 @@ TEST(SeamSplit, AWhitePrintLineIsNoSeam) {
   EXPECT_EQ(SeamSplitter(unchecked, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 2U);
 }
 
+TEST(SeamSplit, AColourLineOverHalfTheBoxIsPrintAndItsPartsAreJoinedAgain) {
+  // A line of another hue across the middle 58 % of one box's width: seen on 11 of the 15 sample
+  // lines over the middle 80 %, it is cut; read again from end to end of the parts' common side it
+  // shows on fewer than recheck_share of the lines and is no darker than its sides: print.
+  Scene scene = one_box();
+  Face face = whole_top(scene, 0.0);
+  paint_bars(scene, face, {{0.010, 0.0015}}, {-0.29, 0.29}, other_hue_as_bright(scene, face, 60.0));
+  const std::vector<Face> joined = SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr);
+  ASSERT_EQ(joined.size(), 1U);
+  EXPECT_EQ(joined[0].length_m, face.length_m);  // the face itself, as if never cut
+  EXPECT_FALSE(joined[0].rgb_outline);
+  SeamSplitOptions never_joined;
+  never_joined.recheck_share = 0.0;
+  EXPECT_EQ(SeamSplitter(never_joined, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 2U);
+  // The same line over the whole width is a seam (a gap showing the floor's hue).
+  Scene across = one_box();
+  paint_bars(across, face, {{0.010, 0.0015}}, {-0.5, 0.5}, other_hue_as_bright(across, face, 60.0));
+  EXPECT_EQ(SeamSplitter({}, across.calibration).split(face, across.frames.rgb.bgr).size(), 2U);
+}
+
 /// Depth points on the face's plane every 6 mm (a ToF pixel's pitch) where x (face frame) lies in [from, to).
 std::vector<Eigen::Vector3f> support_between(const Face& face, double from, double to) {
   std::vector<Eigen::Vector3f> points;

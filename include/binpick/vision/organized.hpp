@@ -356,6 +356,8 @@ struct SeamSplitOptions {
   int full_span_changes = 12;       ///< up to this many (two printed boxes' seam runs across the whole face)
   double support_offset_m = 0.008;  ///< a colour line needs the face's depth points this far on both sides
   double max_light_rise = 25.0;     ///< a colour line more grey levels lighter than both sides is print
+  double recheck_share = 0.6;       ///< a cut seen on fewer of the lines across its final side
+  double recheck_dark_ratio = 0.6;  ///< and lighter than this share of its darker side's grey is print
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -409,6 +411,21 @@ struct SeamSplitOptions {
             "less than the tops beside it; seams between pressed boxes measured up to 12-18 lighter (the floor "
             "through the gap). 255 = not checked.",
             schema::range(0.0, 255.0));
+    v.field("recheck_share", recheck_share,
+            "Once a face is cut, each cut between two parts is read again over their common side, end to end "
+            "(31 lines across it, the line's slope searched within max_slope_deg): seen (min_valley or "
+            "min_colour_valley within 2 mm) on fewer than this share of the lines and no darker than "
+            "recheck_dark_ratio, the cut was print and the parts are joined again. The gap between two boxes "
+            "runs along their whole common side (0.94-1.00 of the lines on most seams of the simulated adjacent "
+            "sets, down to 0.68 where print runs along it), print inside one box rarely does (0.32-0.77): 0.8 "
+            "stopped more print cuts on the sets it was measured on and lost seams on unseen ones, 0.6 none. "
+            "0 = never joined.",
+            schema::range(0.0, 1.0));
+    v.field("recheck_dark_ratio", recheck_dark_ratio,
+            "The darkest grey within 1.5 mm of the cut over the grey 4-10 mm to its darker side (the lines' "
+            "median profile): a gap between boxes is dark (0.15-0.52 there), a print edge is not (0.79-1.2). A "
+            "cut read above this ratio and on fewer than recheck_share of the lines is joined again.",
+            schema::range(0.0, 10.0));
   }
 };
 
@@ -421,6 +438,17 @@ class SeamSplitter {
  private:
   /// The position along x (face frame) of the strongest seam across the face, if any.
   bool find_seam(const Face& face, const cv::Mat& bgr, int axis, double& position, double& strength) const;
+
+  /// A cut across `face` at `position` along its axis `axis`, read over [from, to] of the other axis:
+  /// the share of lines across it that see it, and its darkness against its darker side.
+  struct CutReading {
+    double share = 1.0;
+    double dark_ratio = 0.0;
+  };
+  CutReading read_cut(const Face& face, const cv::Mat& bgr, int axis, double position, double from, double to) const;
+
+  /// Joins again the parts of `face` whose common side does not read as a seam.
+  void join_print_cuts(const Face& face, const cv::Mat& bgr, std::vector<Face>& parts) const;
 
   SeamSplitOptions options_;
   CellCalibration calibration_;
