@@ -1314,13 +1314,13 @@ std::vector<Face> SeamSplitter::split(const Face& face, const cv::Mat& bgr) cons
 
 SeamSplitter::CutReading SeamSplitter::read_cut(const Face& face, const cv::Mat& bgr, int axis, double position,
                                                 double from, double to) const {
-  // Lines across the cut every 0.25 mm, 24 mm to each side: room for the slope's shift at the ends
-  // of a long side and for the sides read 4-10 mm beyond.
+  // Lines across the cut every 0.5 mm (an RGB pixel at the bin), 18 mm to each side: room for the
+  // line's offset and slope and for the sides read 4-10 mm beyond it.
   constexpr int kLines = 31;
-  constexpr double kStep = 0.00025;
-  constexpr int kHalf = 96;
+  constexpr double kStep = 0.0005;
+  constexpr int kHalf = 36;
   constexpr int kSamples = 2 * kHalf + 1;
-  constexpr int kKnot = 16;  // projected every 4 mm, straight between
+  constexpr int kKnot = 8;  // projected every 4 mm, straight between
   const Eigen::Vector3d a = face.T_base_face.linear().col(axis);
   const Eigen::Vector3d b = face.T_base_face.linear().col(1 - axis);
   const Eigen::Vector3d c = face.T_base_face.translation();
@@ -1348,17 +1348,40 @@ SeamSplitter::CutReading SeamSplitter::read_cut(const Face& face, const cv::Mat&
       }
     }
   }
+  // The line through the cut is searched with its offset within 6 mm and its slope within
+  // max_slope_deg (the cut was made square to the face's axis; the seam may cross it obliquely):
+  // each slope's sample index of the line's centre on each line, once for all offsets.
+  constexpr int kWindow = 4;
+  constexpr int kShiftMost = 12;
+  const double middle = (from + to) / 2.0;
+  const double half_span = std::max(std::abs(to - from) / 2.0, 1e-3);
+  const double slope_step = kStep / half_span;  // half a millimetre at the ends
+  const int slopes = static_cast<int>(std::floor(std::tan(options_.max_slope_deg * kDegToRad) / slope_step));
+  std::vector<int> slope_centre(static_cast<std::size_t>((2 * slopes + 1) * kLines));
+  int reach = 0;
+  for (int slope = -slopes; slope <= slopes; ++slope) {
+    for (int line = 0; line < kLines; ++line) {
+      const double along = (line_at[static_cast<std::size_t>(line)] - middle) * slope * slope_step;
+      const int centre = kHalf + static_cast<int>(std::lround(along / kStep));
+      slope_centre[static_cast<std::size_t>((slope + slopes) * kLines + line)] = centre;
+      reach = std::max(reach, std::abs(centre - kHalf));
+    }
+  }
+  reach += kShiftMost + kWindow;
   // Where each line sees a seam: darker than both sides (valley_offset_m out) by min_valley, or one
-  // channel darker or brighter than both by min_colour_valley, the centre within 0.5 mm; as prefix counts.
+  // channel darker or brighter than both by min_colour_valley, the centre within 0.5 mm; as prefix
+  // counts, over the samples a searched line's window can reach.
   const int offset = static_cast<int>(std::lround(options_.valley_offset_m / kStep));
-  constexpr int kCentre = 2;
+  constexpr int kCentre = 1;
+  const int first_seen = std::max(0, kHalf - reach), last_seen = std::min(kSamples - 1, kHalf + reach);
   std::vector<int> seen_before(static_cast<std::size_t>(kLines * (kSamples + 1)), 0);
   for (int line = 0; line < kLines; ++line) {
     const float* grey = &greys[static_cast<std::size_t>(line * kSamples)];
     int* count = &seen_before[static_cast<std::size_t>(line * (kSamples + 1))];
     for (int k = 0; k < kSamples; ++k) {
       bool sees = false;
-      if (k - offset >= 0 && k + offset < kSamples && grey[k - offset] >= 0.0f && grey[k + offset] >= 0.0f) {
+      if (k >= first_seen && k <= last_seen && k - offset >= 0 && k + offset < kSamples && grey[k - offset] >= 0.0f &&
+          grey[k + offset] >= 0.0f) {
         float darkest = 255.0f;
         bool whole = true;
         for (int j = std::max(0, k - kCentre); j <= std::min(kSamples - 1, k + kCentre); ++j) {
@@ -1383,20 +1406,12 @@ SeamSplitter::CutReading SeamSplitter::read_cut(const Face& face, const cv::Mat&
       count[k + 1] = count[k] + (sees ? 1 : 0);
     }
   }
-  // The line through the cut that the most lines see within 2 mm: offset within 2 mm, slope within
-  // max_slope_deg (the cut was made square to the face's axis; the seam may cross it obliquely).
-  constexpr int kWindow = 8;
-  constexpr int kShiftMost = 24;
-  const double middle = (from + to) / 2.0;
-  const double half_span = std::max(std::abs(to - from) / 2.0, 1e-3);
-  const double slope_step = 2.0 * kStep / half_span;  // half a millimetre at the ends
-  const int slopes = static_cast<int>(std::floor(std::tan(options_.max_slope_deg * kDegToRad) / slope_step));
+  // The line that the most lines see within 2 mm of.
   const auto centre_of = [&](int line, int shift, int slope) {
-    const double along = (line_at[static_cast<std::size_t>(line)] - middle) * slope * slope_step;
-    return kHalf + shift + static_cast<int>(std::lround(along / kStep));
+    return shift + slope_centre[static_cast<std::size_t>((slope + slopes) * kLines + line)];
   };
   int best_seen = -1, best_shift = 0, best_slope = 0;
-  for (int shift = -kShiftMost; shift <= kShiftMost; shift += 2) {
+  for (int shift = -kShiftMost; shift <= kShiftMost; ++shift) {
     for (int slope = -slopes; slope <= slopes; ++slope) {
       int seen = 0;
       for (int line = 0; line < kLines; ++line) {
@@ -1418,7 +1433,7 @@ SeamSplitter::CutReading SeamSplitter::read_cut(const Face& face, const cv::Mat&
   reading.share = static_cast<double>(best_seen) / kLines;
   // The lines' median grey at each distance from that line; its darkest within 1.5 mm against its
   // darker side, the median 4-10 mm out.
-  constexpr int kProfile = 40, kNear = 6, kSideFrom = 16;
+  constexpr int kProfile = 20, kNear = 3, kSideFrom = 8;
   std::vector<float> profile(2 * kProfile + 1, -1.0f);
   std::vector<float> column;
   for (int r = -kProfile; r <= kProfile; ++r) {
