@@ -36,7 +36,9 @@ out=$1; shift
 # 801 and up were first rendered in the thirteenth session, to check its changes,
 # and tuned on in the fourteenth; 901 and up checked the fourteenth's changes;
 # 1001 and up were rendered at its end, to measure them once more; 1101 and up were
-# rendered in the fifteenth session to check its seam rule.
+# rendered in the fifteenth session to check its seam rule; 1201 and up in the
+# sixteenth, to set its print-cut threshold unseen; 1301 and up at the start of
+# the seventeenth, to measure the code as it stood on scenes it was not tuned on.
 declare -A flags=(
   [cluttered]="--scene cluttered --frames 2"
   [adjacent]="--scene adjacent --frames 2"
@@ -61,6 +63,8 @@ declare -A flags=(
   [fresh7-adjacent]="--scene adjacent --frames 1"
   [fresh8-cluttered]="--scene cluttered --frames 1"
   [fresh8-adjacent]="--scene adjacent --frames 1"
+  [fresh9-cluttered]="--scene cluttered --frames 1"
+  [fresh9-adjacent]="--scene adjacent --frames 1"
 )
 declare -A seeds=(
   [cluttered]="11 13" [adjacent]="11 21" [adjacent-avg4]="11 21"
@@ -72,11 +76,12 @@ declare -A seeds=(
   [fresh6-cluttered]="1001 1032" [fresh6-adjacent]="1001 1016"
   [fresh7-cluttered]="1101 1132" [fresh7-adjacent]="1101 1116"
   [fresh8-cluttered]="1201 1232" [fresh8-adjacent]="1201 1216"
+  [fresh9-cluttered]="1301 1332" [fresh9-adjacent]="1301 1316"
 )
 order=(cluttered adjacent adjacent-avg4 heldout-cluttered heldout-adjacent heldout-stacked tilted noise-1.5 noise-2
   fresh-cluttered fresh-adjacent fresh2-cluttered fresh3-cluttered fresh4-cluttered fresh4-adjacent
   fresh5-cluttered fresh5-adjacent fresh6-cluttered fresh6-adjacent fresh7-cluttered fresh7-adjacent
-  fresh8-cluttered fresh8-adjacent)
+  fresh8-cluttered fresh8-adjacent fresh9-cluttered fresh9-adjacent)
 sets=("$@")
 [[ ${#sets[@]} -eq 0 ]] && sets=("${order[@]}")
 for set in "${sets[@]}"; do
