@@ -527,13 +527,27 @@ perception:
       # boxes runs along their whole common side (0.94-1.00 of the lines on most seams of the
       # simulated adjacent sets, down to 0.68 where print runs along it), print inside one box
       # rarely does (0.32-0.77): 0.8 stopped more print cuts on the sets it was measured on and lost
-      # seams on unseen ones, 0.6 none. 0 = never joined. [0 to 1]
+      # seams on unseen ones, 0.6 none. A joined cut is searched no more, and the face is cut again
+      # without it: the seam it was taken for may run beside it. 0 = this rule off (with
+      # recheck_light_share 0 as well, never joined). [0 to 1]
       recheck_share: 0.6
       # The darkest grey within 1.5 mm of the cut over the grey 4-10 mm to its darker side (the
       # lines' median profile): a gap between boxes is dark (0.15-0.52 there), a print edge is not
       # (0.79-1.2). A cut read above this ratio and on fewer than recheck_share of the lines is
       # joined again. [0 to 10]
       recheck_dark_ratio: 0.6
+      # A cut read again on fewer than this share of the lines is print too where it is lighter than
+      # recheck_light_ratio of its darker side: a line of another hue over most of one box
+      # (0.48-0.94 of the lines on the simulated cluttered sets' print cuts); the seams that light
+      # showed on 0.87 and more, except two cut at a print line 20 mm and more beside the seam (cut
+      # again without it, both are found). 0 = not checked. [0 to 1]
+      recheck_light_share: 0.85
+      # The darkness ratio (as for recheck_dark_ratio) above which a cut read on fewer than
+      # recheck_light_share of the lines is print: the gap between pressed boxes darkens the line
+      # between their rounded edges (0.1-0.7 on most seams, up to 0.82 below recheck_light_share), a
+      # hue line hardly does (0.82-1.12 on the print cuts; 0.95 stopped one print cut fewer there).
+      # [0 to 10]
+      recheck_light_ratio: 0.9
     # Face rectangles snapped to the box edges in the RGB image, plane refitted inside.
     edge_fit:
       # Snap each face rectangle to the box edges in the RGB image and refit its plane.

@@ -992,7 +992,8 @@ Face FaceOutliner::outline(const OrganizedCloud& cloud, const std::vector<int>& 
 SeamSplitter::SeamSplitter(const SeamSplitOptions& options, const CellCalibration& calibration)
     : options_(options), calibration_(calibration), T_rgb_base_(rgb_from_base(calibration)) {}
 
-bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, double& position, double& strength) const {
+bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, const std::vector<PrintLine>& print_lines,
+                             double& position, double& strength) const {
   // Along `axis` (0 = long side x, 1 = short side y) every millimetre; across it a set of lines.
   const double along = axis == 0 ? face.length_m : face.width_m;
   const double across = axis == 0 ? face.width_m : face.length_m;
@@ -1202,6 +1203,23 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
       on_both_sides[static_cast<std::size_t>(line * steps + at)] = std::min(before, after);
     }
   }
+  // Seam positions within reach of a cut read again as print are not taken where that cut ran
+  // across this axis over most of the face's extent: the same line may be a seam between other boxes.
+  std::vector<std::uint8_t> near_print;
+  for (const PrintLine& line : print_lines) {
+    if (std::abs(line.across.dot(a)) < std::cos(options_.max_slope_deg * kDegToRad)) continue;
+    const double centre_along = (c - line.middle).dot(line.along);
+    const double overlap = std::min(centre_along + across / 2.0, line.half_length) -
+                           std::max(centre_along - across / 2.0, -line.half_length);
+    if (overlap < across / 2.0) continue;
+    near_print.resize(static_cast<std::size_t>(steps), 0);
+    const double at = (line.middle - c).dot(a);
+    constexpr double reach = 0.006;  // the recheck searched the line within 6 mm of the cut
+    for (int k = std::max(0, static_cast<int>(std::floor((at - reach + along / 2.0) / kStep)));
+         k < std::min(steps, static_cast<int>(std::ceil((at + reach + along / 2.0) / kStep)) + 1); ++k) {
+      near_print[static_cast<std::size_t>(k)] = 1;
+    }
+  }
   std::vector<double> depth_sums(static_cast<std::size_t>(steps));
   std::vector<int> seen_counts(static_cast<std::size_t>(steps));
   std::array<int, kLines> near_changes{};
@@ -1229,6 +1247,7 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
       const int seen = seen_counts[static_cast<std::size_t>(k)];
       const double depth_sum = depth_sums[static_cast<std::size_t>(k)];
       if (seen < options_.min_span_share * kLines || depth_sum / seen <= strength) continue;
+      if (!near_print.empty() && near_print[static_cast<std::size_t>(k)] != 0) continue;
       int listed = 0;
       for (int line = 0; line < kLines; ++line) {
         const int at = k + shift[static_cast<std::size_t>(line)];
@@ -1259,6 +1278,22 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, dou
 
 std::vector<Face> SeamSplitter::split(const Face& face, const cv::Mat& bgr) const {
   if (!options_.enabled || bgr.empty() || options_.max_cuts == 0) return {face};
+  // A cut read again as print is joined, and the face is cut again without it: the seam it was
+  // taken for may lie a few millimetres beside it, weaker than the print line.
+  std::vector<PrintLine> print_lines;
+  std::vector<Face> parts;
+  for (int pass = 0; pass <= options_.max_cuts; ++pass) {
+    parts = cut(face, bgr, print_lines);
+    if (parts.size() <= 1) break;
+    const std::size_t known = print_lines.size();
+    join_print_cuts(face, bgr, parts, print_lines);
+    if (print_lines.size() == known) break;
+  }
+  return parts;
+}
+
+std::vector<Face> SeamSplitter::cut(const Face& face, const cv::Mat& bgr,
+                                    const std::vector<PrintLine>& print_lines) const {
   std::vector<Face> done;
   std::vector<std::pair<Face, int>> todo{{face, 0}};
   while (!todo.empty()) {
@@ -1268,7 +1303,7 @@ std::vector<Face> SeamSplitter::split(const Face& face, const cv::Mat& bgr) cons
     int best_axis = -1;
     for (int axis = 0; axis < 2 && cuts < options_.max_cuts; ++axis) {
       double position = 0.0, strength = 0.0;
-      if (find_seam(current, bgr, axis, position, strength) && strength > best_strength) {
+      if (find_seam(current, bgr, axis, print_lines, position, strength) && strength > best_strength) {
         best_strength = strength;
         best_position = position;
         best_axis = axis;
@@ -1308,7 +1343,6 @@ std::vector<Face> SeamSplitter::split(const Face& face, const cv::Mat& bgr) cons
       todo.emplace_back(std::move(part), cuts + 1);
     }
   }
-  if (done.size() > 1) join_print_cuts(face, bgr, done);
   return done;
 }
 
@@ -1471,8 +1505,9 @@ SeamSplitter::CutReading SeamSplitter::read_cut(const Face& face, const cv::Mat&
   return reading;
 }
 
-void SeamSplitter::join_print_cuts(const Face& face, const cv::Mat& bgr, std::vector<Face>& parts) const {
-  if (options_.recheck_share <= 0.0) return;
+void SeamSplitter::join_print_cuts(const Face& face, const cv::Mat& bgr, std::vector<Face>& parts,
+                                   std::vector<PrintLine>& print_lines) const {
+  if (options_.recheck_share <= 0.0 && options_.recheck_light_share <= 0.0) return;
   // Each part as a rectangle on the face's own axes: the parts of a cut share a side there.
   const Eigen::Vector3d x0 = face.T_base_face.linear().col(0);
   const Eigen::Vector3d y0 = face.T_base_face.linear().col(1);
@@ -1506,7 +1541,16 @@ void SeamSplitter::join_print_cuts(const Face& face, const cv::Mat& bgr, std::ve
           const CutReading reading =
               read_cut(face, bgr, axis, a.hi[static_cast<std::size_t>(axis)], a.lo[static_cast<std::size_t>(other)],
                        a.hi[static_cast<std::size_t>(other)]);
-          if (reading.share >= options_.recheck_share || reading.dark_ratio <= options_.recheck_dark_ratio) continue;
+          // Print: on too few lines and not dark, or on most lines but as light as its sides (a hue line).
+          const bool print =
+              (reading.share < options_.recheck_share && reading.dark_ratio > options_.recheck_dark_ratio) ||
+              (reading.share < options_.recheck_light_share && reading.dark_ratio > options_.recheck_light_ratio);
+          if (!print) continue;
+          const Eigen::Vector3d across = axis == 0 ? x0 : y0;
+          const Eigen::Vector3d along = axis == 0 ? y0 : x0;
+          const double from = a.lo[static_cast<std::size_t>(other)], to = a.hi[static_cast<std::size_t>(other)];
+          print_lines.push_back({c0 + across * a.hi[static_cast<std::size_t>(axis)] + along * ((from + to) / 2.0),
+                                 across, along, (to - from) / 2.0});
           // The union, as the split would have left it without this cut.
           Span both = a;
           both.hi[static_cast<std::size_t>(axis)] = b.hi[static_cast<std::size_t>(axis)];

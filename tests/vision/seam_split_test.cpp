@@ -272,11 +272,47 @@ TEST(SeamSplit, AColourLineOverHalfTheBoxIsPrintAndItsPartsAreJoinedAgain) {
   EXPECT_FALSE(joined[0].rgb_outline);
   SeamSplitOptions never_joined;
   never_joined.recheck_share = 0.0;
+  never_joined.recheck_light_share = 0.0;
   EXPECT_EQ(SeamSplitter(never_joined, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 2U);
   // The same line over the whole width is a seam (a gap showing the floor's hue).
   Scene across = one_box();
   paint_bars(across, face, {{0.010, 0.0015}}, {-0.5, 0.5}, other_hue_as_bright(across, face, 60.0));
   EXPECT_EQ(SeamSplitter({}, across.calibration).split(face, across.frames.rgb.bgr).size(), 2U);
+}
+
+/// How far the nearer end (along the face's x) of each part lies from x = `at` on the face.
+std::vector<double> ends_from(const std::vector<Face>& parts, const Face& face, double at) {
+  const Transform face_from_base = face.T_base_face.inverse();
+  std::vector<double> distances;
+  for (const Face& part : parts) {
+    const double centre = (face_from_base * part.T_base_face.translation()).x();
+    const bool turned = std::abs(part.T_base_face.linear().col(0).dot(face.T_base_face.linear().col(0))) < 0.5;
+    const double half = (turned ? part.width_m : part.length_m) / 2.0;
+    distances.push_back(std::min(std::abs(centre - half - at), std::abs(centre + half - at)));
+  }
+  return distances;
+}
+
+TEST(SeamSplit, AHueLineOverMostOfABoxIsJoinedAndTheSeamBesideItIsCut) {
+  // A line of another hue across the middle 72 % of one box's width, 25 mm beside the seam (a line of
+  // a weaker hue across the whole width: the floor seen through the gap). The stronger line is cut
+  // first, and the seam is then too near it for a part of its own. Read again, the line shows on
+  // about 0.72 of the lines and is as light as its sides: print. Joined, the face is cut again
+  // without it, at the seam.
+  Scene scene = one_box();
+  const Face face = whole_top(scene, 0.0);
+  constexpr double kSeam = 0.030, kPrint = 0.005, kHalfBar = 0.00075;
+  paint_bars(scene, face, {{kSeam, 2 * kHalfBar}}, {-0.5, 0.5}, other_hue_as_bright(scene, face, 60.0));
+  paint_bars(scene, face, {{kPrint, 2 * kHalfBar}}, {-0.36, 0.36}, other_hue_as_bright(scene, face, 90.0));
+  const std::vector<Face> parts = SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr);
+  ASSERT_EQ(parts.size(), 2U);
+  for (const double end : ends_from(parts, face, kSeam + kHalfBar)) EXPECT_LT(end, 0.002);
+  // Without the light rule the line stays cut, and the seam beside it is not.
+  SeamSplitOptions dark_rule_only;
+  dark_rule_only.recheck_light_share = 0.0;
+  const std::vector<Face> at_print = SeamSplitter(dark_rule_only, scene.calibration).split(face, scene.frames.rgb.bgr);
+  ASSERT_EQ(at_print.size(), 2U);
+  for (const double end : ends_from(at_print, face, kPrint + kHalfBar)) EXPECT_LT(end, 0.002);
 }
 
 /// Depth points on the face's plane every 6 mm (a ToF pixel's pitch) where x (face frame) lies in [from, to).

@@ -343,21 +343,23 @@ struct SegmentMergeOptions {
 /// across the whole face. A face is cut where such a valley is found.
 struct SeamSplitOptions {
   bool enabled = true;
-  double min_valley = 18.0;         ///< grey levels the seam is darker than both sides
-  double min_colour_valley = 50.0;  ///< or levels of one of B, G, R it is darker or brighter than both sides
-  double valley_offset_m = 0.003;   ///< the sides are sampled this far from the seam
-  double min_span_share = 0.65;     ///< share of the lines across the face on which the valley is seen
-  double min_part_m = 0.05;         ///< each part must be at least this long
-  int max_cuts = 4;                 ///< most cuts per face
-  double max_slope_deg = 3.0;       ///< the seam may cross the face's axes this obliquely
-  double pattern_window_m = 0.015;  ///< strong grey changes this near a seam candidate are counted
-  int max_pattern_changes = 8;      ///< more than this (median line): a barcode or print pattern, not a seam
-  double full_span_share = 0.9;     ///< a candidate seen on this share of the lines may have more changes:
-  int full_span_changes = 12;       ///< up to this many (two printed boxes' seam runs across the whole face)
-  double support_offset_m = 0.008;  ///< a colour line needs the face's depth points this far on both sides
-  double max_light_rise = 25.0;     ///< a colour line more grey levels lighter than both sides is print
-  double recheck_share = 0.6;       ///< a cut seen on fewer of the lines across its final side
-  double recheck_dark_ratio = 0.6;  ///< and lighter than this share of its darker side's grey is print
+  double min_valley = 18.0;           ///< grey levels the seam is darker than both sides
+  double min_colour_valley = 50.0;    ///< or levels of one of B, G, R it is darker or brighter than both sides
+  double valley_offset_m = 0.003;     ///< the sides are sampled this far from the seam
+  double min_span_share = 0.65;       ///< share of the lines across the face on which the valley is seen
+  double min_part_m = 0.05;           ///< each part must be at least this long
+  int max_cuts = 4;                   ///< most cuts per face
+  double max_slope_deg = 3.0;         ///< the seam may cross the face's axes this obliquely
+  double pattern_window_m = 0.015;    ///< strong grey changes this near a seam candidate are counted
+  int max_pattern_changes = 8;        ///< more than this (median line): a barcode or print pattern, not a seam
+  double full_span_share = 0.9;       ///< a candidate seen on this share of the lines may have more changes:
+  int full_span_changes = 12;         ///< up to this many (two printed boxes' seam runs across the whole face)
+  double support_offset_m = 0.008;    ///< a colour line needs the face's depth points this far on both sides
+  double max_light_rise = 25.0;       ///< a colour line more grey levels lighter than both sides is print
+  double recheck_share = 0.6;         ///< a cut seen on fewer of the lines across its final side
+  double recheck_dark_ratio = 0.6;    ///< and lighter than this share of its darker side's grey is print
+  double recheck_light_share = 0.85;  ///< a cut seen on fewer of those lines
+  double recheck_light_ratio = 0.9;   ///< and nearly as light as its darker side (this share of its grey) is print too
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -419,12 +421,26 @@ struct SeamSplitOptions {
             "runs along their whole common side (0.94-1.00 of the lines on most seams of the simulated adjacent "
             "sets, down to 0.68 where print runs along it), print inside one box rarely does (0.32-0.77): 0.8 "
             "stopped more print cuts on the sets it was measured on and lost seams on unseen ones, 0.6 none. "
-            "0 = never joined.",
+            "A joined cut is searched no more, and the face is cut again without it: the seam it was taken for "
+            "may run beside it. 0 = this rule off (with recheck_light_share 0 as well, never joined).",
             schema::range(0.0, 1.0));
     v.field("recheck_dark_ratio", recheck_dark_ratio,
             "The darkest grey within 1.5 mm of the cut over the grey 4-10 mm to its darker side (the lines' "
             "median profile): a gap between boxes is dark (0.15-0.52 there), a print edge is not (0.79-1.2). A "
             "cut read above this ratio and on fewer than recheck_share of the lines is joined again.",
+            schema::range(0.0, 10.0));
+    v.field("recheck_light_share", recheck_light_share,
+            "A cut read again on fewer than this share of the lines is print too where it is lighter than "
+            "recheck_light_ratio of its darker side: a line of another hue over most of one box (0.48-0.94 of "
+            "the lines on the simulated cluttered sets' print cuts); the seams that light showed on 0.87 and "
+            "more, except two cut at a print line 20 mm and more beside the seam (cut again without it, both "
+            "are found). 0 = not checked.",
+            schema::range(0.0, 1.0));
+    v.field("recheck_light_ratio", recheck_light_ratio,
+            "The darkness ratio (as for recheck_dark_ratio) above which a cut read on fewer than "
+            "recheck_light_share of the lines is print: the gap between pressed boxes darkens the line "
+            "between their rounded edges (0.1-0.7 on most seams, up to 0.82 below recheck_light_share), a hue "
+            "line hardly does (0.82-1.12 on the print cuts; 0.95 stopped one print cut fewer there).",
             schema::range(0.0, 10.0));
   }
 };
@@ -436,8 +452,20 @@ class SeamSplitter {
   std::vector<Face> split(const Face& face, const cv::Mat& bgr) const;
 
  private:
-  /// The position along x (face frame) of the strongest seam across the face, if any.
-  bool find_seam(const Face& face, const cv::Mat& bgr, int axis, double& position, double& strength) const;
+  /// A cut that was read again as print and joined: a line across the face in the base frame.
+  struct PrintLine {
+    Eigen::Vector3d middle;  ///< the middle of the parts' common side
+    Eigen::Vector3d across;  ///< the unit direction across the cut, in the face's plane
+    Eigen::Vector3d along;   ///< the unit direction along it
+    double half_length = 0;  ///< half the common side's length (m)
+  };
+
+  /// The face cut at its seams, no seam within reach of `print_lines`, before the cuts are read again.
+  std::vector<Face> cut(const Face& face, const cv::Mat& bgr, const std::vector<PrintLine>& print_lines) const;
+
+  /// The position along x (face frame) of the strongest seam across the face, if any, away from `print_lines`.
+  bool find_seam(const Face& face, const cv::Mat& bgr, int axis, const std::vector<PrintLine>& print_lines,
+                 double& position, double& strength) const;
 
   /// A cut across `face` at `position` along its axis `axis`, read over [from, to] of the other axis:
   /// the share of lines across it that see it, and its darkness against its darker side.
@@ -447,8 +475,9 @@ class SeamSplitter {
   };
   CutReading read_cut(const Face& face, const cv::Mat& bgr, int axis, double position, double from, double to) const;
 
-  /// Joins again the parts of `face` whose common side does not read as a seam.
-  void join_print_cuts(const Face& face, const cv::Mat& bgr, std::vector<Face>& parts) const;
+  /// Joins again the parts of `face` whose common side does not read as a seam; appends the joined cuts.
+  void join_print_cuts(const Face& face, const cv::Mat& bgr, std::vector<Face>& parts,
+                       std::vector<PrintLine>& print_lines) const;
 
   SeamSplitOptions options_;
   CellCalibration calibration_;
