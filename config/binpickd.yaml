@@ -488,8 +488,11 @@ perception:
       min_span_share: 0.65
       # Each part of a cut face is at least this long (m). [0.005 to 1]
       min_part_m: 0.05
-      # Most cuts made in one face. [0 to 20]
-      max_cuts: 4
+      # Most cuts on the way from a face to any one of its parts (each part of a cut is searched
+      # again): the strongest seam is cut first, so a face over a grid of pressed boxes (four by
+      # three in the adjacent sets) may need more cuts down to one box than the grid's halvings; 4
+      # left 14 double faces over the adjacent sets that 6 cuts. [0 to 20]
+      max_cuts: 6
       # A seam may cross the face's axes this obliquely: the axes of a face of several boxes come
       # from its depth outline and are a degree or two off (deg). [0 to 10]
       max_slope_deg: 3

@@ -72,6 +72,28 @@ TEST(SeamSplit, CutsAFaceOverTwoBoxesAtTheSeam) {
   }
 }
 
+TEST(SeamSplit, EachPartIsCutAgainUpToMaxCuts) {
+  // Four 70 x 120 x 100 mm boxes in a row (1 mm gaps), one depth face over them: three seams, and
+  // each part of a cut is searched again.
+  constexpr int kBoxes = 4;
+  constexpr double kPitch = 0.071;
+  const Eigen::Vector2d along(std::cos(deg_to_rad(15.0)), std::sin(deg_to_rad(15.0)));
+  std::vector<testing::SceneBox> boxes;
+  for (int i = 0; i < kBoxes; ++i) {
+    const double at = (i - (kBoxes - 1) / 2.0) * kPitch;
+    boxes.push_back(flat_box(i + 1, at * along.x(), at * along.y(), 15.0, {0.070, 0.120, 0.100}));
+  }
+  const Scene scene = render_scene("row of four", boxes);
+  Face face = merged_face(scene, 0.0);
+  face.length_m = kBoxes * kPitch - 0.001;
+  const std::vector<Face> parts = SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr);
+  ASSERT_EQ(parts.size(), 4U);
+  for (const Face& part : parts) EXPECT_LT(distance_to_nearest_box_centre(part, scene), 0.003);
+  SeamSplitOptions one_cut;
+  one_cut.max_cuts = 1;
+  EXPECT_EQ(SeamSplitter(one_cut, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 2U);
+}
+
 TEST(SeamSplit, FindsASeamThatCrossesTheFaceAxesObliquely) {
   const Scene scene = touching_pair(15.0);
   const Face face = merged_face(scene, 2.5);

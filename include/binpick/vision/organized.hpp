@@ -348,7 +348,7 @@ struct SeamSplitOptions {
   double valley_offset_m = 0.003;     ///< the sides are sampled this far from the seam
   double min_span_share = 0.65;       ///< share of the lines across the face on which the valley is seen
   double min_part_m = 0.05;           ///< each part must be at least this long
-  int max_cuts = 4;                   ///< most cuts per face
+  int max_cuts = 6;                   ///< most cuts on the way from the face to any one part
   double max_slope_deg = 3.0;         ///< the seam may cross the face's axes this obliquely
   double pattern_window_m = 0.015;    ///< strong grey changes this near a seam candidate are counted
   int max_pattern_changes = 8;        ///< more than this (median line): a barcode or print pattern, not a seam
@@ -378,7 +378,12 @@ struct SeamSplitOptions {
             "box's top around a box lying on its corner, along that box's edge; 0.5 cuts single printed boxes.",
             schema::range(0.1, 1.0));
     v.field("min_part_m", min_part_m, "Each part of a cut face is at least this long (m).", schema::range(0.005, 1.0));
-    v.field("max_cuts", max_cuts, "Most cuts made in one face.", schema::range(0, 20));
+    v.field("max_cuts", max_cuts,
+            "Most cuts on the way from a face to any one of its parts (each part of a cut is searched again): "
+            "the strongest seam is cut first, so a face over a grid of pressed boxes (four by three in the "
+            "adjacent sets) may need more cuts down to one box than the grid's halvings; 4 left 14 double "
+            "faces over the adjacent sets that 6 cuts.",
+            schema::range(0, 20));
     v.field("max_slope_deg", max_slope_deg,
             "A seam may cross the face's axes this obliquely: the axes of a face of several boxes come from its "
             "depth outline and are a degree or two off (deg).",
