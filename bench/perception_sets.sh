@@ -38,7 +38,8 @@ out=$1; shift
 # 1001 and up were rendered at its end, to measure them once more; 1101 and up were
 # rendered in the fifteenth session to check its seam rule; 1201 and up in the
 # sixteenth, to set its print-cut threshold unseen; 1301 and up at the start of
-# the seventeenth, to measure the code as it stood on scenes it was not tuned on.
+# the seventeenth, to measure the code as it stood on scenes it was not tuned on
+# (then tuned on); 1401 and up later in it, to measure its changes unseen.
 declare -A flags=(
   [cluttered]="--scene cluttered --frames 2"
   [adjacent]="--scene adjacent --frames 2"
@@ -65,6 +66,8 @@ declare -A flags=(
   [fresh8-adjacent]="--scene adjacent --frames 1"
   [fresh9-cluttered]="--scene cluttered --frames 1"
   [fresh9-adjacent]="--scene adjacent --frames 1"
+  [fresh10-cluttered]="--scene cluttered --frames 1"
+  [fresh10-adjacent]="--scene adjacent --frames 1"
 )
 declare -A seeds=(
   [cluttered]="11 13" [adjacent]="11 21" [adjacent-avg4]="11 21"
@@ -77,11 +80,13 @@ declare -A seeds=(
   [fresh7-cluttered]="1101 1132" [fresh7-adjacent]="1101 1116"
   [fresh8-cluttered]="1201 1232" [fresh8-adjacent]="1201 1216"
   [fresh9-cluttered]="1301 1332" [fresh9-adjacent]="1301 1316"
+  [fresh10-cluttered]="1401 1432" [fresh10-adjacent]="1401 1416"
 )
 order=(cluttered adjacent adjacent-avg4 heldout-cluttered heldout-adjacent heldout-stacked tilted noise-1.5 noise-2
   fresh-cluttered fresh-adjacent fresh2-cluttered fresh3-cluttered fresh4-cluttered fresh4-adjacent
   fresh5-cluttered fresh5-adjacent fresh6-cluttered fresh6-adjacent fresh7-cluttered fresh7-adjacent
-  fresh8-cluttered fresh8-adjacent fresh9-cluttered fresh9-adjacent)
+  fresh8-cluttered fresh8-adjacent fresh9-cluttered fresh9-adjacent
+  fresh10-cluttered fresh10-adjacent)
 sets=("$@")
 [[ ${#sets[@]} -eq 0 ]] && sets=("${order[@]}")
 for set in "${sets[@]}"; do
