@@ -60,6 +60,13 @@ double distance_to_nearest_box_centre(const Face& part, const Scene& scene) {
   return best;
 }
 
+/// The face was cut into `count` parts, each centred on a box's top within `tolerance` (m).
+void expect_parts_on_boxes(const std::vector<Face>& parts, const Scene& scene, std::size_t count,
+                           double tolerance = 0.003) {
+  ASSERT_EQ(parts.size(), count);
+  for (const Face& part : parts) EXPECT_LT(distance_to_nearest_box_centre(part, scene), tolerance);
+}
+
 TEST(SeamSplit, CutsAFaceOverTwoBoxesAtTheSeam) {
   const Scene scene = touching_pair(15.0);
   const std::vector<Face> parts =
@@ -87,8 +94,7 @@ TEST(SeamSplit, EachPartIsCutAgainUpToMaxCuts) {
   Face face = merged_face(scene, 0.0);
   face.length_m = kBoxes * kPitch - 0.001;
   const std::vector<Face> parts = SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr);
-  ASSERT_EQ(parts.size(), 4U);
-  for (const Face& part : parts) EXPECT_LT(distance_to_nearest_box_centre(part, scene), 0.003);
+  expect_parts_on_boxes(parts, scene, 4);
   SeamSplitOptions one_cut;
   one_cut.max_cuts = 1;
   EXPECT_EQ(SeamSplitter(one_cut, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 2U);
@@ -105,8 +111,7 @@ TEST(SeamSplit, FindsASeamThatCrossesTheFaceAxesObliquely) {
   SeamSplitOptions oblique = straight_only;
   oblique.max_slope_deg = SeamSplitOptions{}.max_slope_deg;
   const std::vector<Face> parts = SeamSplitter(oblique, scene.calibration).split(face, scene.frames.rgb.bgr);
-  ASSERT_EQ(parts.size(), 2U);
-  for (const Face& part : parts) EXPECT_LT(distance_to_nearest_box_centre(part, scene), 0.004);
+  expect_parts_on_boxes(parts, scene, 2, 0.004);
 }
 
 TEST(SeamSplit, LeavesASingleBoxWhole) {
@@ -179,8 +184,7 @@ TEST(SeamSplit, ASeamUnderDarkPrintOverAThirdOfItsLengthIsStillCut) {
   const Face face = merged_face(scene, 0.0);
   paint_bars(scene, face, {{-0.015, 0.030}}, {-0.45, -0.15});
   const std::vector<Face> parts = SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr);
-  ASSERT_EQ(parts.size(), 2U);
-  for (const Face& part : parts) EXPECT_LT(distance_to_nearest_box_centre(part, scene), 0.003);
+  expect_parts_on_boxes(parts, scene, 2);
   SeamSplitOptions whole_span;
   whole_span.min_span_share = 0.8;
   EXPECT_EQ(SeamSplitter(whole_span, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
@@ -236,8 +240,7 @@ TEST(SeamSplit, TheSeamBetweenTwoPrintedBoxesIsCutAcrossTheirPrint) {
   const Face face = merged_face(scene, 0.0);
   paint_print(scene, face, -0.1395, 0.140, 0.006, 0.0045);
   const std::vector<Face> parts = SeamSplitter({}, scene.calibration).split(face, scene.frames.rgb.bgr);
-  ASSERT_EQ(parts.size(), 2U);
-  for (const Face& part : parts) EXPECT_LT(distance_to_nearest_box_centre(part, scene), 0.003);
+  expect_parts_on_boxes(parts, scene, 2);
   SeamSplitOptions no_full_span_rule;
   no_full_span_rule.full_span_changes = no_full_span_rule.max_pattern_changes;
   EXPECT_EQ(SeamSplitter(no_full_span_rule, scene.calibration).split(face, scene.frames.rgb.bgr).size(), 1U);
