@@ -679,7 +679,8 @@ cv::Mat SceneRenderer::render_barcode_view(const Box& box, int frame_index) {
   object.box.T_bin_box = Transform::Identity();
   const int axis = labelled / 2;
   const Eigen::Vector3d normal = (labelled % 2 == 0 ? 1.0 : -1.0) * Eigen::Vector3d::Unit(axis);
-  const Eigen::Vector3d eye = normal * (box.size[axis] / 2.0 + 0.30);
+  constexpr double kDistanceM = 0.30;
+  const Eigen::Vector3d eye = normal * (box.size[axis] / 2.0 + kDistanceM);
   const Eigen::Vector3d up = axis == 2 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
   Eigen::Matrix3d r_bin_cam;
   r_bin_cam.col(2) = -normal;
@@ -688,7 +689,18 @@ cv::Mat SceneRenderer::render_barcode_view(const Box& box, int frame_index) {
   Transform T_bin_cam = Transform::Identity();
   T_bin_cam.linear() = r_bin_cam;
   T_bin_cam.translation() = eye;
-  const View view = make_view(pinhole(1280, 960, 40.0, 0.0, {}), T_bin_cam.inverse(), 1);
+  // A 1280 x 960 camera with a 40 deg field, widened (the same lens, more pixels) where the labelled
+  // face with a 15 mm margin is larger than its field at the face: a scanner is chosen to see the
+  // largest face whole, and a label near the end of a long box lies outside a narrower view.
+  constexpr double kDefaultHfovDeg = 40.0, kMarginM = 0.015;
+  const double fx = 640.0 / std::tan(deg_to_rad(kDefaultHfovDeg) / 2.0);
+  const auto pixels_for = [&](const Eigen::Vector3d& direction, int least) {
+    const double half = std::abs(direction.dot(box.size)) / 2.0 + kMarginM;
+    return std::max(least, 2 * static_cast<int>(std::ceil(fx * half / kDistanceM)));
+  };
+  const int width = pixels_for(r_bin_cam.col(0), 1280), height = pixels_for(r_bin_cam.col(1), 960);
+  const double hfov_deg = rad_to_deg(2.0 * std::atan((width / 2.0) / fx));
+  const View view = make_view(pinhole(width, height, hfov_deg, 0.0, {}), T_bin_cam.inverse(), 1);
   const cv::Mat colour =
       shade_rgb({object}, view, mix(static_cast<std::uint64_t>(options_.scene.seed), 777 + frame_index));
   cv::Mat grey;

@@ -126,6 +126,23 @@ TEST(RenderedBarcodes, TheBarcodeZoneViewShowsTheSideLabel) {
   EXPECT_TRUE(unlabelled.render_barcode_view(2).empty());
 }
 
+TEST(RenderedBarcodes, TheBarcodeZoneViewSeesTheWholeFaceOfALongBox) {
+  // 400 mm long: wider than the scanner's 40 deg field at 0.3 m (218 mm), where a label near one
+  // end would lie outside it. The view widens to the face with a margin: its outer columns show
+  // the dark background, its middle the box.
+  Box box = upright_box(1, {0.4, 0.1, 0.1}, {0.0, 0.0});
+  box.barcode = "5901234123457";
+  const World world(SimOptions{}, {box});
+  const cv::Mat view = world.render_barcode_view(1);
+  ASSERT_FALSE(view.empty());
+  EXPECT_GT(view.cols, 1280);
+  const double left = cv::mean(view.colRange(0, 5))[0];
+  const double right = cv::mean(view.colRange(view.cols - 5, view.cols))[0];
+  const double middle = cv::mean(view.colRange(view.cols / 2 - 2, view.cols / 2 + 3))[0];
+  EXPECT_LT(std::max(left, right), middle / 2.0) << left << " " << right << " " << middle;
+  EXPECT_TRUE(contains(decode(view), "5901234123457"));
+}
+
 TEST(RenderedBarcodes, ACodeThatFitsNowhereIsNotInTheTruth) {
   Box tiny = upright_box(1, {0.075, 0.05, 0.02}, {0.0, 0.0});
   tiny.barcode = "4006381333931";
