@@ -692,13 +692,15 @@ cv::Mat SceneRenderer::render_barcode_view(const Box& box, int frame_index) {
   // A 1280 x 960 camera with a 40 deg field, widened (the same lens, more pixels) where the labelled
   // face with a 15 mm margin is larger than its field at the face: a scanner is chosen to see the
   // largest face whole, and a label near the end of a long box lies outside a narrower view.
-  constexpr double kDefaultHfovDeg = 40.0, kMarginM = 0.015;
-  const double fx = 640.0 / std::tan(deg_to_rad(kDefaultHfovDeg) / 2.0);
+  constexpr int kLeastWidth = 1280, kLeastHeight = 960;
+  constexpr double kLeastHfovDeg = 40.0, kMarginM = 0.015;
+  const double fx = (kLeastWidth / 2.0) / std::tan(deg_to_rad(kLeastHfovDeg) / 2.0);
   const auto pixels_for = [&](const Eigen::Vector3d& direction, int least) {
     const double half = std::abs(direction.dot(box.size)) / 2.0 + kMarginM;
     return std::max(least, 2 * static_cast<int>(std::ceil(fx * half / kDistanceM)));
   };
-  const int width = pixels_for(r_bin_cam.col(0), 1280), height = pixels_for(r_bin_cam.col(1), 960);
+  const int width = pixels_for(r_bin_cam.col(0), kLeastWidth);
+  const int height = pixels_for(r_bin_cam.col(1), kLeastHeight);
   const double hfov_deg = rad_to_deg(2.0 * std::atan((width / 2.0) / fx));
   const View view = make_view(pinhole(width, height, hfov_deg, 0.0, {}), T_bin_cam.inverse(), 1);
   const cv::Mat colour =
