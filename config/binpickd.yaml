@@ -621,8 +621,15 @@ perception:
       # A depth point inside the snapped rectangle this far above the face's plane belongs to
       # something lying on the face (a box whose own top the depth or the image lost, e.g. glossy),
       # one this far below shows through a hole in it: both are left out of the refit and counted in
-      # the face's raised and sunken shares (m). About three times the ToF noise. [0.015 to 0.5]
+      # the face's raised and sunken shares (m). About 2.25 times the ToF noise of a single frame
+      # (13 mm at the bin at 1 % of range). [0.015 to 0.5]
       raised_height_m: 0.03
+      # The raised height is at least this many times the frame's depth noise (read on the frame
+      # itself), so that a noisier sensor's single frames do not make free faces look covered: at 2
+      # % of range (22 mm at the bin) 30 mm is 1.3 sigma, and a tenth of a free face's pixels lay
+      # beyond it, more than ranking.max_raised_share. 2.25 keeps 30 mm at 1 %; 0 = raised_height_m
+      # alone. [0 to 10]
+      raised_noise_sigmas: 2.25
       # When fewer than 3 sides snap, the dominant edge direction in the image around the face
       # (gradients modulo 90 deg) is compared with the rectangle's: this far off or more, the fit is
       # tried again with the rectangle turned to it, and kept when 3 or more sides snap. The depth

@@ -413,10 +413,10 @@ bool EdgeFitter::face_goes_on(const OrganizedCloud& cloud, const Eigen::Vector3d
   return std::abs(*middle) <= options_.inward_tolerance_m;
 }
 
-EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude,
-                              const cv::Mat& bgr) const {
+EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude, const cv::Mat& bgr,
+                              double depth_noise_m) const {
   const Face unfitted = face;
-  const EdgeFitReport first = fit_once(face, cloud, amplitude, bgr);
+  const EdgeFitReport first = fit_once(face, cloud, amplitude, bgr, depth_noise_m);
   // When the snapped sides moved the rectangle, searched again from there the other sides' sample
   // lines run where the box is. A rectangle that hardly moved would be searched as before.
   const double moved_m = (face.T_base_face.translation() - unfitted.T_base_face.translation()).norm() +
@@ -424,7 +424,7 @@ EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv:
   if (first.sides_snapped >= 1 && first.sides_snapped < 3 && options_.refit_partial &&
       moved_m >= options_.refit_min_move_m) {
     Face again = face;
-    EdgeFitReport second = fit_once(again, cloud, amplitude, bgr);
+    EdgeFitReport second = fit_once(again, cloud, amplitude, bgr, depth_noise_m);
     if (second.sides_snapped >= 3) {
       face = std::move(again);
       return second;
@@ -439,7 +439,7 @@ EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv:
   Face turned = unfitted;
   const Eigen::Matrix3d axes = unfitted.T_base_face.linear();
   turned.T_base_face.linear() = Eigen::AngleAxisd(*turn, axes.col(2)).toRotationMatrix() * axes;
-  EdgeFitReport second = fit_once(turned, cloud, amplitude, bgr);
+  EdgeFitReport second = fit_once(turned, cloud, amplitude, bgr, depth_noise_m);
   if (second.sides_snapped < 3) return first;
   second.turned_deg = *turn / kDegToRad;
   face = std::move(turned);
@@ -527,7 +527,7 @@ std::optional<double> EdgeFitter::image_edge_direction(const Face& face, const c
 }
 
 EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude,
-                                   const cv::Mat& bgr) const {
+                                   const cv::Mat& bgr, double depth_noise_m) const {
   EdgeFitReport report;
   if (!options_.enabled || bgr.empty() || face.length_m <= 0.0 || face.width_m <= 0.0) return report;
   const Eigen::Matrix3d axes = face.T_base_face.linear();
@@ -783,7 +783,9 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
     x_hi = std::min(x_hi, cloud.width - 1);
     y_hi = std::min(y_hi, cloud.height - 1);
     // Points well above the face lie on something lying on it, points well below show through a
-    // hole in it: neither is the face. Both are counted.
+    // hole in it: neither is the face. Both are counted. "Well" is beyond the noise of a single frame
+    // of a noisier sensor too: at 2 % of range a tenth of a free face's pixels lie 30 mm off it.
+    const double raised_m = std::max(options_.raised_height_m, options_.raised_noise_sigmas * depth_noise_m);
     std::vector<WeightedPoint> inside;
     int measured = 0, sunken = 0;
     for (int y = y_lo; y <= y_hi; ++y) {
@@ -794,9 +796,9 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
         const Eigen::Vector3d q = to_face * (p - mid_base);
         if (std::abs(q.x()) >= gate_u || std::abs(q.y()) >= gate_v) continue;
         ++measured;
-        if (q.z() > options_.raised_height_m) {
+        if (q.z() > raised_m) {
           ++report.raised_points;
-        } else if (q.z() < -options_.raised_height_m) {
+        } else if (q.z() < -raised_m) {
           ++sunken;
         } else {
           const double w = weighted ? std::max(1.0, static_cast<double>(amplitude.at<std::uint16_t>(y, x))) : 1.0;

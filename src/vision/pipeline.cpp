@@ -177,7 +177,7 @@ class Pipeline::Impl {
     for_each_index(static_cast<int>(trace.faces.size()), [&](int f) {
       Face& face = trace.faces[static_cast<std::size_t>(f)];
       if (!is_box_face_candidate(face)) return;
-      fitted[static_cast<std::size_t>(f)] = edges.fit(face, raw, amplitude, bgr);
+      fitted[static_cast<std::size_t>(f)] = edges.fit(face, raw, amplitude, bgr, noise_m);
       edges.read_border(face, trace.cloud);
     });
     int snapped = 0, floor_parallel = 0;

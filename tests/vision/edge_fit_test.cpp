@@ -14,6 +14,7 @@
 
 #include "binpick/vision/face.hpp"
 #include "binpick/vision/fusion.hpp"
+#include "binpick/vision/organized.hpp"
 #include "binpick/vision/ranking.hpp"
 
 namespace binpick::vision {
@@ -64,7 +65,7 @@ TEST(EdgeFit, MovesAnOffsetDepthRectangleOntoTheBoxEdges) {
 
   Face face = rough_face(box, {0.006, -0.005}, 0.010, 2.0);
   ASSERT_GT((face.T_base_face.translation() - true_centre(box)).norm(), 0.007);
-  const EdgeFitReport report = fitter.fit(face, cloud, cv::Mat(), scene.frames.rgb.bgr);
+  const EdgeFitReport report = fitter.fit(face, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
   EXPECT_EQ(report.sides_snapped, 4);
   EXPECT_GT(report.plane_points, 100);
   EXPECT_TRUE(face.rgb_outline);
@@ -90,7 +91,7 @@ TEST(EdgeFit, ARectangleFarOffTheBoxIsTurnedToTheImagesEdges) {
   ASSERT_TRUE(turn.has_value());
   EXPECT_NEAR(rad_to_deg(*turn), -25.0, 1.5);
   Face face = rough;
-  const EdgeFitReport report = fitter.fit(face, cloud, cv::Mat(), scene.frames.rgb.bgr);
+  const EdgeFitReport report = fitter.fit(face, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
   EXPECT_GE(report.sides_snapped, 3);
   EXPECT_NEAR(report.turned_deg, -25.0, 1.5);
   EXPECT_TRUE(face.rgb_outline);
@@ -102,7 +103,7 @@ TEST(EdgeFit, ARectangleFarOffTheBoxIsTurnedToTheImagesEdges) {
   no_turn.reorient_min_deg = 0.0;
   Face unturned = rough;
   const EdgeFitReport plain =
-      EdgeFitter(no_turn, scene.calibration).fit(unturned, cloud, cv::Mat(), scene.frames.rgb.bgr);
+      EdgeFitter(no_turn, scene.calibration).fit(unturned, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
   EXPECT_LT(plain.sides_snapped, 3);
   EXPECT_EQ(plain.turned_deg, 0.0);
   EXPECT_GT(axis_error_deg(unturned, box), 15.0);
@@ -113,7 +114,7 @@ TEST(EdgeFit, WithoutAnImageTheFaceIsLeftAsItIs) {
   const OrganizedCloud cloud = cloud_of(scene);
   Face face = rough_face(scene.boxes.front(), {0.006, 0.0}, 0.0, 0.0);
   const Transform before = face.T_base_face;
-  const EdgeFitReport report = EdgeFitter({}, scene.calibration).fit(face, cloud, cv::Mat(), cv::Mat());
+  const EdgeFitReport report = EdgeFitter({}, scene.calibration).fit(face, cloud, cv::Mat(), cv::Mat(), 0.0);
   EXPECT_EQ(report.sides_snapped, 0);
   EXPECT_TRUE(face.T_base_face.isApprox(before));
 }
@@ -134,11 +135,11 @@ TEST(EdgeFit, AFlatFaceTakesTheFloorNormalAndATiltedOneKeepsItsOwn) {
   const Eigen::Vector3d floor_up = scene.calibration.bin->T_base_bin.linear().col(2);
 
   Face flat = rough_face(scene.boxes[0], {0.003, 0.003}, 0.006, 0.0);
-  EXPECT_TRUE(fitter.fit(flat, cloud, cv::Mat(), scene.frames.rgb.bgr).floor_parallel);
+  EXPECT_TRUE(fitter.fit(flat, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0).floor_parallel);
   EXPECT_NEAR(flat.T_base_face.linear().col(2).dot(floor_up), 1.0, 1e-9);
 
   Face leaning = rough_face(scene.boxes[1], {0.003, 0.003}, 0.006, 0.0);
-  EXPECT_FALSE(fitter.fit(leaning, cloud, cv::Mat(), scene.frames.rgb.bgr).floor_parallel);
+  EXPECT_FALSE(fitter.fit(leaning, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0).floor_parallel);
   const double tilt = rad_to_deg(std::acos(leaning.T_base_face.linear().col(2).dot(floor_up)));
   EXPECT_NEAR(tilt, 10.0, 1.5);
 
@@ -146,8 +147,38 @@ TEST(EdgeFit, AFlatFaceTakesTheFloorNormalAndATiltedOneKeepsItsOwn) {
   never.floor_parallel_chi2 = 0.0;
   Face measured = rough_face(scene.boxes[0], {0.003, 0.003}, 0.006, 0.0);
   EXPECT_FALSE(
-      EdgeFitter(never, scene.calibration).fit(measured, cloud, cv::Mat(), scene.frames.rgb.bgr).floor_parallel);
+      EdgeFitter(never, scene.calibration).fit(measured, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0).floor_parallel);
   EXPECT_GT(std::acos(measured.T_base_face.linear().col(2).dot(floor_up)), 1e-4);  // noise: never exactly flat
+}
+
+// A noisier sensor's single frame (25 mm at the bin, 2 % of range) puts a tenth of a free face's
+// pixels 30 mm above its plane: read against that height alone, the face looks as if something
+// lay on it. Against the frame's own noise it does not, and a box lying on it still shows.
+TEST(EdgeFit, TheRaisedHeightGrowsWithTheFramesNoise) {
+  testing::SceneOptions options;
+  options.depth_noise_m = 0.025;
+  options.seed = 4;
+  const Scene scene = render_scene(
+      "a free box and a box lying on one",
+      {flat_box(1, 0.12, -0.04, 10.0, {0.20, 0.14, 0.08}), flat_box(2, -0.12, 0.04, -5.0, {0.24, 0.16, 0.05}),
+       flat_box(3, -0.18, 0.04, 20.0, {0.10, 0.12, 0.08}, 0.05)},
+      options);
+  const OrganizedCloud cloud = cloud_of(scene);
+  const cv::Mat depth = depth_to_metres(scene.frames.depth.depth, scene.calibration.depth_unit_m, {});
+  const double noise_m = estimate_depth_noise_m(depth);
+  ASSERT_GT(noise_m, 0.018);
+  const EdgeFitter fitter({}, scene.calibration);
+  const double max_raised = RankingOptions{}.max_raised_share;
+
+  Face by_height = rough_face(scene.boxes[0], {0.003, 0.003}, 0.006, 0.0);
+  fitter.fit(by_height, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
+  EXPECT_GT(by_height.raised_share, max_raised);
+  Face by_noise = rough_face(scene.boxes[0], {0.003, 0.003}, 0.006, 0.0);
+  fitter.fit(by_noise, cloud, cv::Mat(), scene.frames.rgb.bgr, noise_m);
+  EXPECT_LE(by_noise.raised_share, max_raised / 2.0);
+  Face carrying = rough_face(scene.boxes[1], {0.003, 0.003}, 0.006, 0.0);
+  fitter.fit(carrying, cloud, cv::Mat(), scene.frames.rgb.bgr, noise_m);
+  EXPECT_GT(carrying.raised_share, 2.0 * max_raised);
 }
 
 // A box standing on one edge shows two faces at 45 deg meeting in a ridge; a region grown over
@@ -174,19 +205,19 @@ TEST(EdgeFit, AFaceGrownOverABoxsRidgeIsFolded) {
     ridge.length_m = 0.16;
     ridge.width_m = 0.13;
     ridge.confidence = 0.5;
-    EXPECT_GE(fitter.fit(ridge, cloud, cv::Mat(), scene.frames.rgb.bgr).sides_snapped, 3) << "seed " << seed;
+    EXPECT_GE(fitter.fit(ridge, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0).sides_snapped, 3) << "seed " << seed;
     EXPECT_GT(ridge.fold_deg, 60.0) << "seed " << seed;
     EXPECT_GT(ridge.fold_deg, RankingOptions{}.max_fold_deg);
 
     Face flat = rough_face(scene.boxes[0], {0.003, 0.003}, 0.006, 0.0);
-    fitter.fit(flat, cloud, cv::Mat(), scene.frames.rgb.bgr);
+    fitter.fit(flat, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
     EXPECT_EQ(flat.fold_deg, 0.0) << "seed " << seed;
 
     EdgeFitOptions never;
     never.fold_chi2 = 0.0;
     Face unmeasured = ridge;
     unmeasured.fold_deg = 0.0;
-    EdgeFitter(never, scene.calibration).fit(unmeasured, cloud, cv::Mat(), scene.frames.rgb.bgr);
+    EdgeFitter(never, scene.calibration).fit(unmeasured, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
     EXPECT_EQ(unmeasured.fold_deg, 0.0);
   }
 }
@@ -213,7 +244,7 @@ TEST(EdgeFit, ASmallFaceUnderCentimetreNoiseKeepsItsTilt) {
     const OrganizedCloud cloud = cloud_of(scene);
     Face face = rough_face(scene.boxes.front(), {0.002, -0.002}, 0.004, 0.0);
     const EdgeFitReport report =
-        EdgeFitter(measure_only, scene.calibration).fit(face, cloud, cv::Mat(), scene.frames.rgb.bgr);
+        EdgeFitter(measure_only, scene.calibration).fit(face, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
     ASSERT_GT(report.plane_points, 20) << "seed " << seed;
     const Eigen::Vector3d truth = scene.boxes.front().T_base_box.linear().col(2);
     const double error = rad_to_deg(std::acos(std::min(1.0, face.T_base_face.linear().col(2).dot(truth))));
@@ -267,7 +298,7 @@ TEST(EdgeFit, ATapeStripeInsideAnEdgeIsNotTakenForIt) {
   const OrganizedCloud cloud = cloud_of(scene);
 
   Face checked = rough_face(box, {0.0, 0.0}, 0.004, 0.0);
-  const EdgeFitReport report = EdgeFitter({}, scene.calibration).fit(checked, cloud, cv::Mat(), bgr);
+  const EdgeFitReport report = EdgeFitter({}, scene.calibration).fit(checked, cloud, cv::Mat(), bgr, 0.0);
   EXPECT_GE(report.inward_lines_refused, 1);
   EXPECT_NEAR(checked.width_m, box.size.y(), 0.003);
   EXPECT_LT((checked.T_base_face.translation() - centre).head<2>().norm(), 0.002);
@@ -275,7 +306,7 @@ TEST(EdgeFit, ATapeStripeInsideAnEdgeIsNotTakenForIt) {
   EdgeFitOptions image_only;
   image_only.inward_check_m = 0.0;
   Face unchecked = rough_face(box, {0.0, 0.0}, 0.004, 0.0);
-  EdgeFitter(image_only, scene.calibration).fit(unchecked, cloud, cv::Mat(), bgr);
+  EdgeFitter(image_only, scene.calibration).fit(unchecked, cloud, cv::Mat(), bgr, 0.0);
   EXPECT_LT(unchecked.width_m, box.size.y() - 0.007);  // what the check is for: the tape edge wins
 }
 
@@ -294,14 +325,14 @@ TEST(EdgeFit, PointsOfSomethingLyingOnTheFaceAreCountedNotFitted) {
   const Eigen::Vector3d floor_up = scene.calibration.bin->T_base_bin.linear().col(2);
 
   Face below = rough_face(scene.boxes[0], {0.002, 0.002}, 0.004, 0.0);
-  const EdgeFitReport report = fitter.fit(below, cloud, cv::Mat(), scene.frames.rgb.bgr);
+  const EdgeFitReport report = fitter.fit(below, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
   EXPECT_GT(report.raised_points, 20);
   EXPECT_GT(below.raised_share, RankingOptions{}.max_raised_share);
   EXPECT_NEAR(below.T_base_face.linear().col(2).dot(floor_up), 1.0, 1e-6);
   EXPECT_NEAR(below.T_base_face.translation().z(), true_centre(scene.boxes[0]).z(), 0.002);
 
   Face top = rough_face(scene.boxes[1], {0.001, 0.001}, 0.002, 0.0);
-  ASSERT_GT(fitter.fit(top, cloud, cv::Mat(), scene.frames.rgb.bgr).plane_points, 20);  // read, not skipped
+  ASSERT_GT(fitter.fit(top, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0).plane_points, 20);  // read, not skipped
   EXPECT_EQ(top.raised_share, 0.0);
   ASSERT_TRUE(top.sunken_share.has_value());
   EXPECT_EQ(*top.sunken_share, 0.0);
@@ -407,11 +438,12 @@ TEST(EdgeFit, ARectangleThatSnapsTwoSidesIsSearchedAgainFromThere) {
   EdgeFitOptions once;
   once.refit_partial = false;
   Face single_pass = rough;
-  EXPECT_LT(EdgeFitter(once, scene.calibration).fit(single_pass, cloud, cv::Mat(), scene.frames.rgb.bgr).sides_snapped,
-            3);
+  EXPECT_LT(
+      EdgeFitter(once, scene.calibration).fit(single_pass, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0).sides_snapped,
+      3);
   EXPECT_FALSE(single_pass.rgb_outline);
   Face face = rough;
-  EXPECT_EQ(EdgeFitter({}, scene.calibration).fit(face, cloud, cv::Mat(), scene.frames.rgb.bgr).sides_snapped, 4);
+  EXPECT_EQ(EdgeFitter({}, scene.calibration).fit(face, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0).sides_snapped, 4);
   EXPECT_TRUE(face.rgb_outline);
   EXPECT_LT((face.T_base_face.translation() - true_centre(box)).head<2>().norm(), 0.003);
   EXPECT_LT(axis_error_deg(face, box), 1.0);

@@ -44,6 +44,7 @@ struct EdgeFitOptions {
   double inward_check_m = 0.007;      ///< a side moved further inside the depth rectangle must leave depth off the face
   double inward_tolerance_m = 0.006;  ///< depth behind such a side this near the face's plane is still the face
   double raised_height_m = 0.030;     ///< depth this far above / below the face inside it is not the face
+  double raised_noise_sigmas = 2.25;  ///< ... nor this many times the frame's depth noise, if that is farther
   double reorient_min_deg = 6.0;      ///< with < 3 sides snapped, image edges this far off turn the rectangle
   double reorient_max_length_m = 0.2;  ///< longer faces are not turned: their depth outline sets the axis well
   bool refit_partial = true;           ///< with 1-2 sides snapped, search again from the rectangle they moved
@@ -125,8 +126,14 @@ struct EdgeFitOptions {
             "A depth point inside the snapped rectangle this far above the face's plane belongs to something lying "
             "on the face (a box whose own top the depth or the image lost, e.g. glossy), one this far below shows "
             "through a hole in it: both are left out of the refit and counted in the face's raised and sunken "
-            "shares (m). About three times the ToF noise.",
+            "shares (m). About 2.25 times the ToF noise of a single frame (13 mm at the bin at 1 % of range).",
             schema::range(0.015, 0.5));
+    v.field("raised_noise_sigmas", raised_noise_sigmas,
+            "The raised height is at least this many times the frame's depth noise (read on the frame itself), "
+            "so that a noisier sensor's single frames do not make free faces look covered: at 2 % of range "
+            "(22 mm at the bin) 30 mm is 1.3 sigma, and a tenth of a free face's pixels lay beyond it, more "
+            "than ranking.max_raised_share. 2.25 keeps 30 mm at 1 %; 0 = raised_height_m alone.",
+            schema::range(0.0, 10.0));
     v.field("reorient_min_deg", reorient_min_deg,
             "When fewer than 3 sides snap, the dominant edge direction in the image around the face (gradients "
             "modulo 90 deg) is compared with the rectangle's: this far off or more, the fit is tried again with "
@@ -168,7 +175,9 @@ class EdgeFitter {
   /// Refines `face` in place (frame, size, plane support, RGB polygon). `cloud` is the fused cloud of the
   /// unsmoothed depth (smoothing pulls pixels near an edge towards the floor); `amplitude` (CV_16UC1, may be
   /// empty) weights each point by its signal, since ToF noise grows as 1/sqrt(amplitude).
-  EdgeFitReport fit(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude, const cv::Mat& bgr) const;
+  /// `depth_noise_m` is the frame's depth noise (estimate_depth_noise_m; 0 when not known).
+  EdgeFitReport fit(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude, const cv::Mat& bgr,
+                    double depth_noise_m) const;
   /// The angle (rad, in [-pi/4, pi/4)) from the face's x axis to the dominant direction of the image's
   /// edges over the face and search_m around it, on the face's plane; nullopt without a clear one.
   std::optional<double> image_edge_direction(const Face& face, const cv::Mat& bgr) const;
@@ -177,7 +186,8 @@ class EdgeFitter {
 
  private:
   /// One fit of the rectangle as it stands.
-  EdgeFitReport fit_once(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude, const cv::Mat& bgr) const;
+  EdgeFitReport fit_once(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude, const cv::Mat& bgr,
+                         double depth_noise_m) const;
   /// How far outside the edge through `edge_point` the box's side shows, on the face's plane, when the
   /// box stands on the bin floor (m; <= 0 when the side faces away from the camera). 0 without a bin.
   double visible_side_band(const Eigen::Vector3d& edge_point, const Eigen::Vector3d& normal,
