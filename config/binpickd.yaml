@@ -304,6 +304,14 @@ perception:
       # depth drops margin_probe_px further out (the face's own margin). A label on a face saturated
       # to its edges has the floor or a lower box outside, which goes on. [0 to 1]
       enclosed_margin_share: 0.5
+      # A patch whose rim holds no plane all round (min_rim_share, min_sectors, max_rms_m) is still
+      # filled where the rim's nearest level is the face's own margin (min_margin_sectors,
+      # min_margin_share): a glossy box lying across another has the box below on some sides of its
+      # patch and the floor on the others. Unfilled, the patch left the box below looking free, and
+      # it was offered and failed (cell seed 136). The margin's pixels mix the top with what lies
+      # beyond it: a single frame's level can be 10 mm low (held-out seed 303), an averaged one's
+      # was 2 mm. Needs nearest_level.
+      margin_alone: true
     # Edge-preserving depth smoothing.
     smoothing:
       # Smooth the depth image before normals and planes.

@@ -368,15 +368,27 @@ int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
       const RimPlane level = fit_rim(rim, *level_, options_.rim_tolerance_m);
       if (level.members >= face.members * 4 / 5 && level.rms <= face.rms) face = level;
     }
-    if (face.members < 4 || face.members < options_.min_rim_share * static_cast<double>(rim.size()) ||
-        sectors_covered(rim, face.on_face) < options_.min_sectors || face.rms > options_.max_rms_m ||
-        face.distance <= 0.0) {
-      continue;
-    }
-    // The nearest level the rim holds all round is the face's (a small face on a larger box). Held on
-    // fewer sides, it is the face's own unsaturated margin where just beyond it the depth drops away
-    // (a glossy box on another, overhanging it on those sides), and otherwise a neighbour's edge.
-    if (options_.nearest_level) {
+    if (face.members < 4 || face.distance <= 0.0) continue;
+    const bool held_all_round = face.members >= options_.min_rim_share * static_cast<double>(rim.size()) &&
+                                sectors_covered(rim, face.on_face) >= options_.min_sectors &&
+                                face.rms <= options_.max_rms_m;
+    if (!held_all_round) {
+      // No plane all round: a glossy box lying across another, overhanging it, has the box below on
+      // some sides and the floor on others. Its own unsaturated margin on a few sides, where just
+      // beyond it the depth drops away, still gives its level. Left unfilled, the patch would leave
+      // the box below looking free.
+      if (!options_.nearest_level || !options_.margin_alone) continue;
+      const std::optional<RimLevel> margin = nearest_rim_level(rim, face, level_window_m);
+      if (!margin || sectors_covered(rim, margin->on_level) < options_.min_margin_sectors ||
+          !own_margin(depth_m, intrinsics_, rim, face.normal, *margin, centre, level_window_m, options_.margin_probe_px,
+                      options_.min_margin_share)) {
+        continue;
+      }
+      face.distance = margin->level;
+    } else if (options_.nearest_level) {
+      // The nearest level the rim holds all round is the face's (a small face on a larger box). Held on
+      // fewer sides, it is the face's own unsaturated margin where just beyond it the depth drops away
+      // (a glossy box on another, overhanging it on those sides), and otherwise a neighbour's edge.
       const std::optional<RimLevel> nearest = nearest_rim_level(rim, face, level_window_m);
       if (nearest) {
         const int sectors = sectors_covered(rim, nearest->on_level);

@@ -109,6 +109,23 @@ TEST(SaturationFiller, AThinGlossyTopOverhangingTheBoxBelowIsFilledAtItsMargin) 
   EXPECT_GT(without.at<float>(20, 30), 1.015f);
 }
 
+TEST(SaturationFiller, AGlossyTopLyingAcrossABoxIsFilledFromItsMarginOnTwoSides) {
+  // A glossy top 1.0 m away saturates but for a one-pixel margin along its far side, with the floor
+  // beyond. Its left end lies on a box 70 mm lower that goes on beyond it; elsewhere the rim sees the
+  // floor. No plane holds the rim all round; the margin gives the top's level, and the patch no longer
+  // stays a hole beside the box below, which looked free.
+  Frame frame(cv::Rect(20, 13, 20, 13), cv::Rect(20, 14, 20, 12));
+  frame.box_below(cv::Rect(4, 8, 24, 24), 1.07f);
+  frame.add_noise(13, 0.003);
+  cv::Mat without = frame.depth.clone();
+  EXPECT_EQ(filler().fill(frame.depth, frame.amplitude), 20 * 12);
+  EXPECT_NEAR(frame.depth.at<float>(20, 24), 1.0f, 0.004f);
+  EXPECT_NEAR(frame.depth.at<float>(24, 36), 1.0f, 0.004f);
+  SaturationFillOptions all_round_only;
+  all_round_only.margin_alone = false;
+  EXPECT_EQ(filler(all_round_only).fill(without, frame.amplitude), 0);
+}
+
 TEST(SaturationFiller, AHigherNeighbourBesideAGlossyTopIsNotItsMargin) {
   // A glossy top 1.02 m away, its patch's rim on the right the edge of a box 20 mm higher that goes
   // on beyond it: the nearest level, on one side, but not where the depth drops away.

@@ -137,6 +137,7 @@ struct SaturationFillOptions {
   double min_margin_share = 0.8;       ///< share of that level's rim pixels beyond which the depth must drop
   int min_margin_sectors = 2;          ///< of 8 directions, how many the margin must cover
   double enclosed_margin_share = 0.5;  ///< the same share for a margin outside a patch round a box lying on it
+  bool margin_alone = true;  ///< a patch whose rim holds no plane all round is filled from the face's own margin
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -185,6 +186,13 @@ struct SaturationFillOptions {
             "margin_probe_px further out (the face's own margin). A label on a face saturated to its edges has "
             "the floor or a lower box outside, which goes on.",
             schema::range(0.0, 1.0));
+    v.field("margin_alone", margin_alone,
+            "A patch whose rim holds no plane all round (min_rim_share, min_sectors, max_rms_m) is still filled "
+            "where the rim's nearest level is the face's own margin (min_margin_sectors, min_margin_share): a "
+            "glossy box lying across another has the box below on some sides of its patch and the floor on the "
+            "others. Unfilled, the patch left the box below looking free, and it was offered and failed (cell "
+            "seed 136). The margin's pixels mix the top with what lies beyond it: a single frame's level can "
+            "be 10 mm low (held-out seed 303), an averaged one's was 2 mm. Needs nearest_level.");
   }
 };
 
