@@ -109,7 +109,7 @@ TEST(SaturationFiller, AThinGlossyTopOverhangingTheBoxBelowIsFilledAtItsMargin) 
   EXPECT_GT(without.at<float>(20, 30), 1.015f);
 }
 
-TEST(SaturationFiller, AGlossyTopLyingAcrossABoxIsFilledFromItsMarginOnTwoSides) {
+TEST(SaturationFiller, AGlossyTopLyingAcrossABoxIsFilledFromItsMarginOnOneSide) {
   // A glossy top 1.0 m away saturates but for a one-pixel margin along its far side, with the floor
   // beyond. Its left end lies on a box 70 mm lower that goes on beyond it; elsewhere the rim sees the
   // floor. No plane holds the rim all round; the margin gives the top's level, and the patch no longer
