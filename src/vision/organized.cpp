@@ -372,34 +372,28 @@ int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
     const bool held_all_round = face.members >= options_.min_rim_share * static_cast<double>(rim.size()) &&
                                 sectors_covered(rim, face.on_face) >= options_.min_sectors &&
                                 face.rms <= options_.max_rms_m;
+    // The rim's nearest level, and whether it is the face's own unsaturated margin: on a few sides,
+    // with the depth dropping away just beyond it (a neighbour's edge goes on).
+    const std::optional<RimLevel> nearest =
+        options_.nearest_level ? nearest_rim_level(rim, face, level_window_m) : std::nullopt;
+    const bool own = nearest && sectors_covered(rim, nearest->on_level) >= options_.min_margin_sectors &&
+                     own_margin(depth_m, intrinsics_, rim, face.normal, *nearest, centre, level_window_m,
+                                options_.margin_probe_px, options_.min_margin_share);
     if (!held_all_round) {
       // No plane all round: a glossy box lying across another, overhanging it, has the box below on
-      // some sides and the floor on others. Its own unsaturated margin on a few sides, where just
-      // beyond it the depth drops away, still gives its level. Left unfilled, the patch would leave
-      // the box below looking free.
-      if (!options_.nearest_level || !options_.margin_alone) continue;
-      const std::optional<RimLevel> margin = nearest_rim_level(rim, face, level_window_m);
-      if (!margin || sectors_covered(rim, margin->on_level) < options_.min_margin_sectors ||
-          !own_margin(depth_m, intrinsics_, rim, face.normal, *margin, centre, level_window_m, options_.margin_probe_px,
-                      options_.min_margin_share)) {
-        continue;
-      }
-      face.distance = margin->level;
+      // some sides and the floor on others. Its own margin still gives its level. Left unfilled, the
+      // patch would leave the box below looking free.
+      if (!options_.margin_alone || !own) continue;
+      face.distance = nearest->level;
     } else if (options_.nearest_level) {
       // The nearest level the rim holds all round is the face's (a small face on a larger box). Held on
-      // fewer sides, it is the face's own unsaturated margin where just beyond it the depth drops away
-      // (a glossy box on another, overhanging it on those sides), and otherwise a neighbour's edge.
-      const std::optional<RimLevel> nearest = nearest_rim_level(rim, face, level_window_m);
+      // fewer sides, it is the face's own margin (a glossy box on another, overhanging it on those
+      // sides), and otherwise a neighbour's edge.
       if (nearest) {
-        const int sectors = sectors_covered(rim, nearest->on_level);
         const bool all_round =
             static_cast<double>(nearest->members) >= options_.min_rim_share * static_cast<double>(rim.size()) &&
-            sectors >= options_.min_sectors;
-        if (all_round || (sectors >= options_.min_margin_sectors &&
-                          own_margin(depth_m, intrinsics_, rim, face.normal, *nearest, centre, level_window_m,
-                                     options_.margin_probe_px, options_.min_margin_share))) {
-          face.distance = nearest->level;
-        }
+            sectors_covered(rim, nearest->on_level) >= options_.min_sectors;
+        if (all_round || own) face.distance = nearest->level;
       }
       face.distance = level_round_enclosed(depth_m, intrinsics_, options_, rim, inside, box.tl(), face, face.distance,
                                            centre, level_window_m);
