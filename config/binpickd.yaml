@@ -312,6 +312,15 @@ perception:
       # beyond it: a single frame's level can be 10 mm low (held-out seed 303), an averaged one's
       # was 2 mm. Needs nearest_level.
       margin_alone: true
+      # A glossy box lying on a glossy face can saturate to its edges: the rim holds the face below
+      # all round, and the box's own edge shows only as a few pixels mixing its top with the face,
+      # well above it (more than twice the level window). At least this many of them, on
+      # min_margin_sectors sides, with the depth dropping margin_probe_px beyond them
+      # (min_margin_share), make the patch that box's top, filled at the nearest of those pixels but
+      # one; otherwise the face below is filled in and offered though something lies on it (cell
+      # seed 99: 9 such pixels, the level 2 mm off). A taller neighbour's edge goes on beyond its
+      # pixels. 0 = never. Needs nearest_level. [0 to 1000]
+      min_higher_margin_px: 6
     # Edge-preserving depth smoothing.
     smoothing:
       # Smooth the depth image before normals and planes.

@@ -314,6 +314,37 @@ double level_round_enclosed(const cv::Mat& depth_m, const CameraIntrinsics& intr
   return level;
 }
 
+/// A glossy box lying on the face whose rim is read, saturated to its edges: its own edge shows only
+/// as a few pixels of the patch's outer rim that mix its top with the face below, well above `level`
+/// (more than two windows; a box the patch runs round is level_round_enclosed's). When at least
+/// min_higher_margin_px do, on min_margin_sectors sides, with the depth dropping just beyond them,
+/// the patch is that box's top. Mixed pixels read below the top, so its level is the nearest of them
+/// but one (a single pixel may be noise).
+std::optional<double> level_of_box_on_face(const cv::Mat& depth_m, const CameraIntrinsics& intrinsics,
+                                           const SaturationFillOptions& options, const std::vector<RimPixel>& rim,
+                                           const cv::Mat& inside, cv::Point origin, const RimPlane& face, double level,
+                                           const cv::Point2d& centre, double window_m) {
+  if (options.min_higher_margin_px <= 0) return std::nullopt;
+  const std::vector<bool> enclosed = enclosed_by_patch(rim, inside, origin);
+  std::vector<RimPixel> higher;
+  for (std::size_t k = 0; k < rim.size(); ++k) {
+    if (!enclosed[k] && face.along[k] < level - 2.0 * window_m) higher.push_back(rim[k]);
+  }
+  if (static_cast<int>(higher.size()) < std::max(2, options.min_higher_margin_px)) return std::nullopt;
+  RimLevel top;
+  top.on_level.assign(higher.size(), true);
+  top.members = static_cast<std::ptrdiff_t>(higher.size());
+  if (sectors_covered(higher, top.on_level) < options.min_margin_sectors) return std::nullopt;
+  std::vector<double> along = distances_along(higher, face.normal);
+  std::nth_element(along.begin(), along.begin() + 1, along.end());
+  top.level = along[1];
+  if (!own_margin(depth_m, intrinsics, higher, face.normal, top, centre, window_m, options.margin_probe_px,
+                  options.min_margin_share)) {
+    return std::nullopt;
+  }
+  return top.level;
+}
+
 }  // namespace
 
 int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
@@ -397,6 +428,9 @@ int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
       }
       face.distance = level_round_enclosed(depth_m, intrinsics_, options_, rim, inside, box.tl(), face, face.distance,
                                            centre, level_window_m);
+      const std::optional<double> on_top = level_of_box_on_face(depth_m, intrinsics_, options_, rim, inside, box.tl(),
+                                                                face, face.distance, centre, level_window_m);
+      if (on_top) face.distance = *on_top;
     }
     for (int v = 0; v < box.height; ++v) {
       for (int u = 0; u < box.width; ++u) {

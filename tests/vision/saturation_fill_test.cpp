@@ -126,6 +126,25 @@ TEST(SaturationFiller, AGlossyTopLyingAcrossABoxIsFilledFromItsMarginOnOneSide) 
   EXPECT_EQ(filler(all_round_only).fill(without, frame.amplitude), 0);
 }
 
+TEST(SaturationFiller, AGlossyBoxSaturatedToItsEdgesOnAGlossyTopIsFilledAtItsOwnLevel) {
+  // A glossy box 80 mm high lies on a larger glossy top 1.08 m away and saturates to its edges: the
+  // rim is the top below, all round, but for seven pixels along two of the box's sides that mix its
+  // own top (1.0 m) with the face below. Beyond them the depth drops to that face.
+  Frame frame(cv::Rect(16, 10, 28, 20), cv::Rect(20, 13, 20, 14));
+  frame.depth(cv::Rect(16, 10, 28, 20)).setTo(1.08f);
+  frame.add_noise(17, 0.003);
+  const float mixed[] = {1.0f, 1.002f, 1.01f, 1.02f, 1.03f, 1.015f, 1.005f};
+  const cv::Point edge[] = {{22, 12}, {26, 12}, {30, 12}, {34, 12}, {40, 16}, {40, 20}, {40, 24}};
+  for (std::size_t k = 0; k < 7; ++k) frame.depth.at<float>(edge[k]) = mixed[k];
+  cv::Mat without = frame.depth.clone();
+  EXPECT_EQ(filler().fill(frame.depth, frame.amplitude), 20 * 14);
+  EXPECT_NEAR(frame.depth.at<float>(20, 30), 1.0f, 0.004f);
+  SaturationFillOptions below_only;
+  below_only.min_higher_margin_px = 0;
+  EXPECT_EQ(filler(below_only).fill(without, frame.amplitude), 20 * 14);
+  EXPECT_NEAR(without.at<float>(20, 30), 1.08f, 0.004f);
+}
+
 TEST(SaturationFiller, AHigherNeighbourBesideAGlossyTopIsNotItsMargin) {
   // A glossy top 1.02 m away, its patch's rim on the right the edge of a box 20 mm higher that goes
   // on beyond it: the nearest level, on one side, but not where the depth drops away.

@@ -137,7 +137,8 @@ struct SaturationFillOptions {
   double min_margin_share = 0.8;       ///< share of that level's rim pixels beyond which the depth must drop
   int min_margin_sectors = 2;          ///< of 8 directions, how many the margin must cover
   double enclosed_margin_share = 0.5;  ///< the same share for a margin outside a patch round a box lying on it
-  bool margin_alone = true;  ///< a patch whose rim holds no plane all round is filled from the face's own margin
+  bool margin_alone = true;      ///< a patch whose rim holds no plane all round is filled from the face's own margin
+  int min_higher_margin_px = 6;  ///< this many rim pixels well above the fill level are a glossy box's edge (0 = off)
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -193,6 +194,15 @@ struct SaturationFillOptions {
             "others. Unfilled, the patch left the box below looking free, and it was offered and failed (cell "
             "seed 136). The margin's pixels mix the top with what lies beyond it: a single frame's level can "
             "be 10 mm low (held-out seed 303), an averaged one's was 2 mm. Needs nearest_level.");
+    v.field("min_higher_margin_px", min_higher_margin_px,
+            "A glossy box lying on a glossy face can saturate to its edges: the rim holds the face below all round, "
+            "and the box's own edge shows only as a few pixels mixing its top with the face, well above it (more "
+            "than twice the level window). At least this many of them, on min_margin_sectors sides, with the "
+            "depth dropping margin_probe_px beyond them (min_margin_share), make the patch that box's top, filled "
+            "at the nearest of those pixels but one; otherwise the face below is filled in and offered though "
+            "something lies on it (cell seed 99: 9 such pixels, the level 2 mm off). A taller neighbour's edge "
+            "goes on beyond its pixels. 0 = never. Needs nearest_level.",
+            schema::range(0, 1000));
   }
 };
 
