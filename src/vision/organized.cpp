@@ -325,12 +325,17 @@ std::optional<double> level_of_box_on_face(const cv::Mat& depth_m, const CameraI
                                            const cv::Mat& inside, cv::Point origin, const RimPlane& face, double level,
                                            const cv::Point2d& centre, double window_m) {
   if (options.min_higher_margin_px <= 0) return std::nullopt;
+  const int least = std::max(2, options.min_higher_margin_px);
+  const double limit = level - 2.0 * window_m;  // distance along the normal: nearer is higher
+  const auto nearer = [&](double along) { return along < limit; };
+  // Most patches have no such pixels: the convex hull below is then not needed.
+  if (std::count_if(face.along.begin(), face.along.end(), nearer) < least) return std::nullopt;
   const std::vector<bool> enclosed = enclosed_by_patch(rim, inside, origin);
   std::vector<RimPixel> higher;
   for (std::size_t k = 0; k < rim.size(); ++k) {
-    if (!enclosed[k] && face.along[k] < level - 2.0 * window_m) higher.push_back(rim[k]);
+    if (!enclosed[k] && nearer(face.along[k])) higher.push_back(rim[k]);
   }
-  if (static_cast<int>(higher.size()) < std::max(2, options.min_higher_margin_px)) return std::nullopt;
+  if (static_cast<int>(higher.size()) < least) return std::nullopt;
   RimLevel top;
   top.on_level.assign(higher.size(), true);
   top.members = static_cast<std::ptrdiff_t>(higher.size());
