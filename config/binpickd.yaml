@@ -823,6 +823,15 @@ perception:
     # outlined apart; which is right is not known, so both are offered only when no other face is
     # (verdict overlapping; 1 = off). [0 to 1]
     max_overlap: 0.3
+    # With no face counted in boxes_seen, depth points this high above the bin floor and 20 mm or
+    # more inside its walls still show something in the bin (m): a box leaning on a wall can break
+    # into fragments and strips that read as noise or wall in one capture and as faces in the next,
+    # and the captures' vote answered EMPTY with two such boxes in the bin (tilted seed 10). 30 mm
+    # is 2.3 times a single frame's noise at 1 % of range, before smoothing. [0.005 to 0.5]
+    seen_height_m: 0.03
+    # How many such depth points make boxes_seen 1 when no face counts (0 = faces only). A 30 x 30
+    # mm top is about 20 pixels at the bin. [0 to 100000]
+    min_seen_px: 40
 
 # The pick / rescan loop, the barcode zone and the handoff log.
 cell:

@@ -190,6 +190,24 @@ class Pipeline::Impl {
     clock.lap("edge_fit");
   }
 
+  /// Whether ranking.min_seen_px points of `cloud` lie seen_height_m above the bin floor and 20 mm
+  /// inside its walls (the walls' own points and their mixed edges lie nearer them).
+  bool something_above_floor(const OrganizedCloud& cloud) const {
+    if (!calibration.bin || options.ranking.min_seen_px <= 0) return false;
+    constexpr double kWallMargin = 0.020;
+    const Transform bin_from_base = calibration.bin->T_base_bin.inverse();
+    int above = 0;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      if (!cloud.valid(i)) continue;
+      const Eigen::Vector3d p = bin_from_base * cloud.points[i].cast<double>();
+      if (p.z() > options.ranking.seen_height_m && calibration.bin->over_floor(p, -kWallMargin) &&
+          ++above >= options.ranking.min_seen_px) {
+        return true;
+      }
+    }
+    return false;
+  }
+
   /// Faces the cup could use: not the walls, not larger than a box, not the bin floor, not a
   /// fragment of too few depth points (the ranking refuses those as noise) nor a strip of a wall.
   bool is_box_face_candidate(const Face& face) const {
@@ -313,6 +331,7 @@ DetectionResult Pipeline::detect(const FrameSet& frames, PipelineTrace* trace_ou
   }
   result.counts["faces"] = static_cast<int>(trace.faces.size());
   result.boxes_seen = static_cast<int>(trace.faces.size()) - background;
+  if (result.boxes_seen == 0) result.boxes_seen = impl_->something_above_floor(trace.cloud) ? 1 : 0;
   result.termination = "ok";
   clock.total("total");
   return result;

@@ -148,6 +148,24 @@ TEST(FastProfileDefault, KeepsTwoBoxesOfOneHeightApartWhenTheirGridBoxesOverlap)
   for (const auto& m : e.matches) EXPECT_LE(m.centre_error_mm, 3.0) << "box " << m.box_id;
 }
 
+// A box leaning on a wall can break into fragments that no face counts (noise, strips of wall)
+// in one capture and not in the next, and the captures' vote then answered EMPTY with boxes in the
+// bin. Depth well above the floor, clear of the walls, still counts as something seen. Here every
+// face is made noise (min_box_points), so only that depth speaks.
+TEST(FastProfileDefault, DepthAboveTheFloorIsSeenWhenNoFaceCounts) {
+  using testing::flat_box;
+  PerceptionOptions faces_ignored = low_noise_options();
+  faces_ignored.ranking.min_box_points = 100000;
+  const Scene one_box = testing::render_scene("one box", {flat_box(1, 0.05, 0.02, 10.0, {0.12, 0.08, 0.06})});
+  const Scene no_box = testing::render_scene("no box", {});
+  EXPECT_EQ(Pipeline(faces_ignored, one_box.calibration).detect(one_box.frames).boxes_seen, 1);
+  EXPECT_EQ(Pipeline(faces_ignored, no_box.calibration).detect(no_box.frames).boxes_seen, 0);
+  EXPECT_EQ(Pipeline(low_noise_options(), no_box.calibration).detect(no_box.frames).boxes_seen, 0);
+  PerceptionOptions faces_only = faces_ignored;
+  faces_only.ranking.min_seen_px = 0;
+  EXPECT_EQ(Pipeline(faces_only, one_box.calibration).detect(one_box.frames).boxes_seen, 0);
+}
+
 // Two touching boxes whose tops differ by less than the depth noise grow into
 // one paddle-shaped region; no seam runs across all of it. Cut through its
 // concave corners, each box is found with its own size (the README demo's

@@ -41,6 +41,8 @@ struct RankingOptions {
   double max_raised_share = 0.08;      ///< a face with more of its points well above it carries something
   double max_sunken_share = 0.03;      ///< an image-outlined face with fewer points below it lost its depth, no hole
   double max_overlap = 0.3;            ///< two level faces sharing more of the smaller one are not both boxes
+  double seen_height_m = 0.030;        ///< depth this high above the floor, clear of the walls, is something
+  int min_seen_px = 40;                ///< ... when this many pixels show it and no face counts (0 = faces only)
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -138,6 +140,17 @@ struct RankingOptions {
             "outline took in part of a neighbour, or two regions of one top were outlined apart; which is right is "
             "not known, so both are offered only when no other face is (verdict overlapping; 1 = off).",
             schema::range(0.0, 1.0));
+    v.field("seen_height_m", seen_height_m,
+            "With no face counted in boxes_seen, depth points this high above the bin floor and 20 mm or more "
+            "inside its walls still show something in the bin (m): a box leaning on a wall can break into "
+            "fragments and strips that read as noise or wall in one capture and as faces in the next, and the "
+            "captures' vote answered EMPTY with two such boxes in the bin (tilted seed 10). 30 mm is 2.3 times a "
+            "single frame's noise at 1 % of range, before smoothing.",
+            schema::range(0.005, 0.5));
+    v.field("min_seen_px", min_seen_px,
+            "How many such depth points make boxes_seen 1 when no face counts (0 = faces only). A 30 x 30 mm "
+            "top is about 20 pixels at the bin.",
+            schema::range(0, 100000));
   }
 };
 
