@@ -287,12 +287,12 @@ std::vector<bool> enclosed_by_patch(const std::vector<RimPixel>& rim, const cv::
 /// A level the patch runs round (most of its rim pixels on it inside the patch's convex hull) is
 /// something lying on the glossy face, or a matte label on it. Where the rim outside the patch holds
 /// a lower level that is the face's own margin (the depth drops just beyond it), the face lies
-/// there; otherwise `level` stands (a label on a face saturated out to its edges).
+/// there; otherwise `level` stands (a label on a face saturated out to its edges). `enclosed`:
+/// enclosed_by_patch of `rim`.
 double level_round_enclosed(const cv::Mat& depth_m, const CameraIntrinsics& intrinsics,
                             const SaturationFillOptions& options, const std::vector<RimPixel>& rim,
-                            const cv::Mat& inside, cv::Point origin, const RimPlane& face, double level,
+                            const std::vector<bool>& enclosed, const RimPlane& face, double level,
                             const cv::Point2d& centre, double window_m) {
-  const std::vector<bool> enclosed = enclosed_by_patch(rim, inside, origin);
   int on_level = 0, enclosed_on_level = 0;
   std::vector<RimPixel> outer;
   for (std::size_t k = 0; k < rim.size(); ++k) {
@@ -319,23 +319,18 @@ double level_round_enclosed(const cv::Mat& depth_m, const CameraIntrinsics& intr
 /// (more than two windows; a box the patch runs round is level_round_enclosed's). When at least
 /// min_higher_margin_px do, on min_margin_sectors sides, with the depth dropping just beyond them,
 /// the patch is that box's top. Mixed pixels read below the top, so its level is the nearest of them
-/// but one (a single pixel may be noise).
+/// but one (a single pixel may be noise). `enclosed`: enclosed_by_patch of `rim`.
 std::optional<double> level_of_box_on_face(const cv::Mat& depth_m, const CameraIntrinsics& intrinsics,
                                            const SaturationFillOptions& options, const std::vector<RimPixel>& rim,
-                                           const cv::Mat& inside, cv::Point origin, const RimPlane& face, double level,
+                                           const std::vector<bool>& enclosed, const RimPlane& face, double level,
                                            const cv::Point2d& centre, double window_m) {
   if (options.min_higher_margin_px <= 0) return std::nullopt;
-  const int least = std::max(2, options.min_higher_margin_px);
-  const double limit = level - 2.0 * window_m;  // distance along the normal: nearer is higher
-  const auto nearer = [&](double along) { return along < limit; };
-  // Most patches have no such pixels: the convex hull below is then not needed.
-  if (std::count_if(face.along.begin(), face.along.end(), nearer) < least) return std::nullopt;
-  const std::vector<bool> enclosed = enclosed_by_patch(rim, inside, origin);
   std::vector<RimPixel> higher;
   for (std::size_t k = 0; k < rim.size(); ++k) {
-    if (!enclosed[k] && nearer(face.along[k])) higher.push_back(rim[k]);
+    // Along the normal from the sensor: nearer is higher.
+    if (!enclosed[k] && face.along[k] < level - 2.0 * window_m) higher.push_back(rim[k]);
   }
-  if (static_cast<int>(higher.size()) < least) return std::nullopt;
+  if (static_cast<int>(higher.size()) < std::max(2, options.min_higher_margin_px)) return std::nullopt;
   RimLevel top;
   top.on_level.assign(higher.size(), true);
   top.members = static_cast<std::ptrdiff_t>(higher.size());
@@ -431,10 +426,12 @@ int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
             sectors_covered(rim, nearest->on_level) >= options_.min_sectors;
         if (all_round || own) face.distance = nearest->level;
       }
-      face.distance = level_round_enclosed(depth_m, intrinsics_, options_, rim, inside, box.tl(), face, face.distance,
-                                           centre, level_window_m);
-      const std::optional<double> on_top = level_of_box_on_face(depth_m, intrinsics_, options_, rim, inside, box.tl(),
-                                                                face, face.distance, centre, level_window_m);
+      // Which rim pixels the patch runs round, read once for both.
+      const std::vector<bool> enclosed = enclosed_by_patch(rim, inside, box.tl());
+      face.distance = level_round_enclosed(depth_m, intrinsics_, options_, rim, enclosed, face, face.distance, centre,
+                                           level_window_m);
+      const std::optional<double> on_top = level_of_box_on_face(depth_m, intrinsics_, options_, rim, enclosed, face,
+                                                                face.distance, centre, level_window_m);
       if (on_top) face.distance = *on_top;
     }
     for (int v = 0; v < box.height; ++v) {
