@@ -665,6 +665,31 @@ perception:
       # set its axis, and reading the image around a large face (the bin floor) costs milliseconds
       # (m). [0 to 2]
       reorient_max_length_m: 0.2
+    # Faces of one level overlapping at an end strip: the larger cut back to the smaller one's side.
+    overlap_trim:
+      # Cut back a face that overlaps a smaller face of its level at an end strip to that face's
+      # side, and fit it again: boxes of one height do not overlap, and a face snapped to the
+      # image's edges on 3 or 4 sides ends at the seam.
+      enabled: true
+      # The smaller face's centre within this of the larger face's plane is on its level (m). [0.001
+      # to 0.1]
+      level_m: 0.015
+      # The two faces' normals within this angle of each other, and their sides within it of
+      # parallel or of right angles (deg). [0 to 45]
+      max_turn_deg: 5
+      # The smaller face reaches at least this far inside the larger one; less is the two
+      # rectangles' edge noise (m). [0 to 0.2]
+      min_overlap_m: 0.01
+      # It reaches at most this share of the larger face's extent along the strip: deeper, the
+      # larger face is not a box with a strip of its neighbour. [0 to 1]
+      max_overlap_share: 0.45
+      # The smaller face's far side lies at most this far inside the larger face's end, so that the
+      # overlap is an end strip of the larger face (m). [0 to 0.1]
+      end_tolerance_m: 0.006
+      # The strip runs across at least this share of the larger face: a neighbour's end runs across
+      # the whole of it, a fragment of the face itself (a label snapped as a face) across part of
+      # it. [0 to 1]
+      min_across_share: 0.7
   # 3D localization of the paper profile (PCL chain, HDBSCAN, RANSAC, Mean Shift).
   paper:
     # Voxel grid downsampling.

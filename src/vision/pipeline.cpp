@@ -9,6 +9,7 @@
 #include "binpick/vision/edge_fit.hpp"
 #include "binpick/vision/multipath.hpp"
 #include "binpick/vision/organized.hpp"
+#include "binpick/vision/overlap_trim.hpp"
 #include "binpick/vision/paper_localizer.hpp"
 #include "binpick/vision/ranking.hpp"
 #include "binpick/vision/segmentation_options.hpp"
@@ -63,6 +64,7 @@ class Pipeline::Impl {
         outliner(opts.fast.outline, calib),
         seams(opts.fast.seam_split, calib),
         edges(opts.fast.edge_fit, calib),
+        overlap_trimmer(opts.fast.overlap_trim),
         paper(opts.paper),
         ranker(opts.ranking, calib.bin) {}
 
@@ -180,6 +182,19 @@ class Pipeline::Impl {
       fitted[static_cast<std::size_t>(f)] = edges.fit(face, raw, amplitude, bgr, noise_m);
       edges.read_border(face, trace.cloud);
     });
+    // A face that took in a strip of its neighbour overlaps the neighbour's own face: it is cut back
+    // to that face's side and fitted again.
+    std::vector<int> candidates;
+    for (std::size_t f = 0; f < trace.faces.size(); ++f) {
+      if (is_box_face_candidate(trace.faces[f])) candidates.push_back(static_cast<int>(f));
+    }
+    const std::vector<int> trimmed = overlap_trimmer.trim(trace.faces, candidates);
+    for_each_index(static_cast<int>(trimmed.size()), [&](int k) {
+      const auto f = static_cast<std::size_t>(trimmed[static_cast<std::size_t>(k)]);
+      fitted[f] = edges.fit(trace.faces[f], raw, amplitude, bgr, noise_m);
+      edges.read_border(trace.faces[f], trace.cloud);
+    });
+    result.counts["faces_trimmed"] = static_cast<int>(trimmed.size());
     int snapped = 0, floor_parallel = 0;
     for (const EdgeFitReport& report : fitted) {
       if (report.sides_snapped > 0) ++snapped;
@@ -264,6 +279,7 @@ class Pipeline::Impl {
   FaceOutliner outliner;
   SeamSplitter seams;
   EdgeFitter edges;
+  OverlapTrimmer overlap_trimmer;
   PaperLocalizer paper;
   PickRanker ranker;
 };

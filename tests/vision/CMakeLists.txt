@@ -20,6 +20,7 @@ binpick_add_gtest(saturation_fill_test SOURCES saturation_fill_test.cpp DEPS bin
 binpick_add_gtest(concave_split_test SOURCES concave_split_test.cpp DEPS binpick_vision LABELS unit)
 binpick_add_gtest(step_split_test SOURCES step_split_test.cpp DEPS binpick_vision LABELS unit)
 binpick_add_gtest(fold_split_test SOURCES fold_split_test.cpp DEPS binpick_vision LABELS unit)
+binpick_add_gtest(overlap_trim_test SOURCES overlap_trim_test.cpp DEPS binpick_vision LABELS unit)
 binpick_add_gtest(detection_tools_test SOURCES detection_tools_test.cpp
   DEPS binpick_vision opencv_imgcodecs nlohmann_json::nlohmann_json LABELS integration)
 add_dependencies(detection_tools_test binpick-sim binpick-detect binpick-evaluate binpick-multipath)

@@ -6,6 +6,7 @@
 #include "binpick/vision/fusion.hpp"
 #include "binpick/vision/multipath.hpp"
 #include "binpick/vision/organized.hpp"
+#include "binpick/vision/overlap_trim.hpp"
 #include "binpick/vision/paper_localizer.hpp"
 #include "binpick/vision/ranking.hpp"
 #include "binpick/vision/segmentation_options.hpp"
@@ -29,6 +30,7 @@ struct FastLocalizerOptions {
   OutlineOptions outline;
   SeamSplitOptions seam_split;
   EdgeFitOptions edge_fit;
+  OverlapTrimOptions overlap_trim;
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -50,6 +52,8 @@ struct FastLocalizerOptions {
     v.section("seam_split", seam_split, "Faces cut along RGB seams (boxes of equal height side by side).");
     v.section("edge_fit", edge_fit,
               "Face rectangles snapped to the box edges in the RGB image, plane refitted inside.");
+    v.section("overlap_trim", overlap_trim,
+              "Faces of one level overlapping at an end strip: the larger cut back to the smaller one's side.");
   }
 };
 
