@@ -661,6 +661,17 @@ perception:
       # centre's shift plus the changes of its length and width (m). A rectangle that hardly moved
       # is searched as before, at the cost of a second fit. [0 to 0.1]
       refit_min_move_m: 0.004
+      # Before the fit, a side moves in over the bands of depth inside it that lie well below the
+      # face (raised_height_m, or its noise-scaled value), when at least this many of them do: a
+      # rectangle cut from a region that took in a neighbour's corner can run 40 mm past its box's
+      # end, over the floor, beyond the side search (search_m). One band is the mixed pixels of a
+      # true edge. 0 = never. [0 to 16]
+      sunken_end_bands: 2
+      # Depth of one band for sunken_end_bands (m, about a ToF pixel). [0.001 to 0.05]
+      end_band_m: 0.0065
+      # A side moves in by at most this share of the face's extent across it (sunken_end_bands). [0
+      # to 0.5]
+      max_end_trim_share: 0.4
       # Only faces up to this long are turned: a longer face's depth outline spans enough pixels to
       # set its axis, and reading the image around a large face (the bin floor) costs milliseconds
       # (m). [0 to 2]

@@ -413,8 +413,99 @@ bool EdgeFitter::face_goes_on(const OrganizedCloud& cloud, const Eigen::Vector3d
   return std::abs(*middle) <= options_.inward_tolerance_m;
 }
 
+cv::Rect EdgeFitter::depth_window(const OrganizedCloud& cloud, const Eigen::Vector3d& centre,
+                                  const Eigen::Matrix3d& axes, double half_u, double half_v) const {
+  // The rectangle's corners projected into the depth grid, plus a margin.
+  int x_lo = cloud.width, y_lo = cloud.height, x_hi = -1, y_hi = -1;
+  for (const double su : {-1.0, 1.0}) {
+    for (const double sv : {-1.0, 1.0}) {
+      const Eigen::Vector3d corner = centre + axes.col(0) * (su * half_u) + axes.col(1) * (sv * half_v);
+      const Eigen::Vector3d q = T_depth_base_ * corner;
+      if (q.z() <= 0.0) continue;
+      const Eigen::Vector2d uv = calibration_.depth.project(q);
+      x_lo = std::min(x_lo, static_cast<int>(std::floor(uv.x())) - 2);
+      y_lo = std::min(y_lo, static_cast<int>(std::floor(uv.y())) - 2);
+      x_hi = std::max(x_hi, static_cast<int>(std::ceil(uv.x())) + 2);
+      y_hi = std::max(y_hi, static_cast<int>(std::ceil(uv.y())) + 2);
+    }
+  }
+  x_lo = std::max(x_lo, 0);
+  y_lo = std::max(y_lo, 0);
+  x_hi = std::min(x_hi, cloud.width - 1);
+  y_hi = std::min(y_hi, cloud.height - 1);
+  if (x_hi < x_lo || y_hi < y_lo) return {};
+  return {x_lo, y_lo, x_hi - x_lo + 1, y_hi - y_lo + 1};
+}
+
+int EdgeFitter::trim_sunken_ends(Face& face, const OrganizedCloud& cloud, double depth_noise_m) const {
+  if (options_.sunken_end_bands <= 0 || face.length_m <= 0.0 || face.width_m <= 0.0) return 0;
+  const Eigen::Matrix3d axes = face.T_base_face.linear();
+  const Eigen::Vector3d centre = face.T_base_face.translation();
+  const std::array<double, 2> half{face.length_m / 2.0, face.width_m / 2.0};
+  const double band = options_.end_band_m;
+  const double below_m = std::max(options_.raised_height_m, options_.raised_noise_sigmas * depth_noise_m);
+  // Per side (u+, u-, v+, v-) and band inwards from it: depth points at the face's level and well below it.
+  constexpr int kMaxBands = 16;
+  std::array<std::array<int, kMaxBands>, 4> level{}, below{};
+  const Eigen::Matrix3d to_face = axes.transpose();
+  const cv::Rect window = depth_window(cloud, centre, axes, half[0], half[1]);
+  for (int y = window.y; y < window.y + window.height; ++y) {
+    for (int x = window.x; x < window.x + window.width; ++x) {
+      const auto i = static_cast<std::size_t>(cloud.index(x, y));
+      if (!cloud.valid(i)) continue;
+      const Eigen::Vector3d q = to_face * (cloud.points[i].cast<double>() - centre);
+      if (std::abs(q.x()) >= half[0] || std::abs(q.y()) >= half[1] || q.z() > below_m) continue;
+      for (int side = 0; side < 4; ++side) {
+        const int axis = side / 2;
+        const double outward = side % 2 == 0 ? q[axis] : -q[axis];
+        const int k = static_cast<int>((half[static_cast<std::size_t>(axis)] - outward) / band);
+        if (k < 0 || k >= kMaxBands) continue;
+        (q.z() < -below_m ? below : level)[static_cast<std::size_t>(side)][static_cast<std::size_t>(k)]++;
+      }
+    }
+  }
+  // A side moves in over the bands whose depth lies well below the face, as the floor beyond a box's
+  // end does, up to the first that holds the face (mixed pixels at a true edge are one band deep).
+  std::array<double, 4> moved{};
+  int sides = 0;
+  for (int side = 0; side < 4; ++side) {
+    const auto axis = static_cast<std::size_t>(side / 2);
+    const int limit = std::min(kMaxBands, static_cast<int>(options_.max_end_trim_share * 2.0 * half[axis] / band));
+    int k = 0;
+    while (k < limit && below[static_cast<std::size_t>(side)][static_cast<std::size_t>(k)] >= 3 &&
+           below[static_cast<std::size_t>(side)][static_cast<std::size_t>(k)] >
+               2 * level[static_cast<std::size_t>(side)][static_cast<std::size_t>(k)]) {
+      ++k;
+    }
+    if (k < options_.sunken_end_bands) continue;
+    moved[static_cast<std::size_t>(side)] = k * band;
+    ++sides;
+  }
+  if (sides == 0) return 0;
+  // Both sides of an axis may move; the face keeps what lies between them.
+  const double du = (moved[1] - moved[0]) / 2.0, dv = (moved[3] - moved[2]) / 2.0;
+  face.T_base_face.translation() += axes.col(0) * du + axes.col(1) * dv;
+  face.length_m -= moved[0] + moved[1];
+  face.width_m -= moved[2] + moved[3];
+  if (face.width_m > face.length_m) {
+    // The long side is now the other axis: turn the frame by 90 degrees about its normal.
+    face.T_base_face.linear().col(0) = axes.col(1);
+    face.T_base_face.linear().col(1) = axes.col(2).cross(axes.col(1));
+    std::swap(face.length_m, face.width_m);
+  }
+  return sides;
+}
+
 EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude, const cv::Mat& bgr,
                               double depth_noise_m) const {
+  const int ends_trimmed = options_.enabled ? trim_sunken_ends(face, cloud, depth_noise_m) : 0;
+  EdgeFitReport report = fit_rectangle(face, cloud, amplitude, bgr, depth_noise_m);
+  report.ends_trimmed = ends_trimmed;
+  return report;
+}
+
+EdgeFitReport EdgeFitter::fit_rectangle(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude,
+                                        const cv::Mat& bgr, double depth_noise_m) const {
   const Face unfitted = face;
   const EdgeFitReport first = fit_once(face, cloud, amplitude, bgr, depth_noise_m);
   // When the snapped sides moved the rectangle, searched again from there the other sides' sample
@@ -764,32 +855,15 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
   if (gate_u > 0.0 && gate_v > 0.0) {
     const Eigen::Matrix3d to_face = axes.transpose();
     const Eigen::Vector3d mid_base = centre + axes.col(0) * mid.x() + axes.col(1) * mid.y();
-    // Only the depth pixels under the rectangle (its corners projected into the depth grid, plus a margin).
-    int x_lo = cloud.width, y_lo = cloud.height, x_hi = -1, y_hi = -1;
-    for (const double su : {-1.0, 1.0}) {
-      for (const double sv : {-1.0, 1.0}) {
-        const Eigen::Vector3d corner = mid_base + axes.col(0) * (su * half_u) + axes.col(1) * (sv * half_v);
-        const Eigen::Vector3d q = T_depth_base_ * corner;
-        if (q.z() <= 0.0) continue;
-        const Eigen::Vector2d uv = calibration_.depth.project(q);
-        x_lo = std::min(x_lo, static_cast<int>(std::floor(uv.x())) - 2);
-        y_lo = std::min(y_lo, static_cast<int>(std::floor(uv.y())) - 2);
-        x_hi = std::max(x_hi, static_cast<int>(std::ceil(uv.x())) + 2);
-        y_hi = std::max(y_hi, static_cast<int>(std::ceil(uv.y())) + 2);
-      }
-    }
-    x_lo = std::max(x_lo, 0);
-    y_lo = std::max(y_lo, 0);
-    x_hi = std::min(x_hi, cloud.width - 1);
-    y_hi = std::min(y_hi, cloud.height - 1);
+    const cv::Rect window = depth_window(cloud, mid_base, axes, half_u, half_v);
     // Points well above the face lie on something lying on it, points well below show through a
     // hole in it: neither is the face. Both are counted. "Well" is beyond the noise of a single frame
     // of a noisier sensor too: at 2 % of range a tenth of a free face's pixels lie 30 mm off it.
     const double raised_m = std::max(options_.raised_height_m, options_.raised_noise_sigmas * depth_noise_m);
     std::vector<WeightedPoint> inside;
     int measured = 0, sunken = 0;
-    for (int y = y_lo; y <= y_hi; ++y) {
-      for (int x = x_lo; x <= x_hi; ++x) {
+    for (int y = window.y; y < window.y + window.height; ++y) {
+      for (int x = window.x; x < window.x + window.width; ++x) {
         const auto i = static_cast<std::size_t>(cloud.index(x, y));
         if (!cloud.valid(i)) continue;
         const Eigen::Vector3d p = cloud.points[i].cast<double>();

@@ -137,16 +137,19 @@ TEST_F(DetectionTools, PressedCartonsGrownIntoOneRegionAreCutAlongTheSeamsBetwee
   EXPECT_EQ(cut["overall"]["count"], 10);
   EXPECT_EQ(cut["rank0_failures"], 0);
   // Cut through the corner along the sides read there, a slanted line, three faces a third too long
-  // run over their neighbours' ends (and rank 0 is one of them); cut back to the neighbours' snapped
-  // sides (overlap_trim), two of the three are found and rank 0 is a free box again.
-  const nlohmann::json shape_only = judge_pressed_bin(
-      root_, 506, "perception: {fast: {concave_split: {side_axis_deg: 0}, overlap_trim: {enabled: false}}}\n");
+  // run over their neighbours' ends or the floor (and rank 0 is one of them). Cut back to the
+  // neighbours' snapped sides (overlap_trim) and moved in off the floor (edge_fit.sunken_end_bands),
+  // three more are found and rank 0 is a free box again.
+  const nlohmann::json shape_only =
+      judge_pressed_bin(root_, 506,
+                        "perception: {fast: {concave_split: {side_axis_deg: 0}, "
+                        "overlap_trim: {enabled: false}, edge_fit: {sunken_end_bands: 0}}}\n");
   EXPECT_LT(shape_only["overall"]["count"].get<int>(), 6);
   EXPECT_EQ(shape_only["rank0_failures"], 1);
-  const nlohmann::json trimmed =
+  const nlohmann::json repaired =
       judge_pressed_bin(root_, 506, "perception: {fast: {concave_split: {side_axis_deg: 0}}}\n");
-  EXPECT_GE(trimmed["overall"]["count"].get<int>(), shape_only["overall"]["count"].get<int>() + 2);
-  EXPECT_EQ(trimmed["rank0_failures"], 0);
+  EXPECT_GE(repaired["overall"]["count"].get<int>(), shape_only["overall"]["count"].get<int>() + 3);
+  EXPECT_EQ(repaired["rank0_failures"], 0);
   // Seed 813: printed cartons, whose seams have the print of both boxes beside them
   // (seam_split.full_span_changes).
   EXPECT_EQ(judge_pressed_bin(root_, 813, defaults)["overall"]["count"], 10);

@@ -450,5 +450,36 @@ TEST(EdgeFit, ARectangleThatSnapsTwoSidesIsSearchedAgainFromThere) {
   EXPECT_NEAR(face.length_m, box.size.x(), 0.003);
 }
 
+// Fresh adjacent seed 915: a rectangle cut from a region that took in a neighbour's corner runs
+// 45 mm past its tall box's end, over the floor, beyond the side search: the end is moved in off
+// the sunken depth first, then snapped.
+TEST(EdgeFit, AnEndOverTheFloorBeyondTheSearchIsMovedInFirst) {
+  testing::SceneOptions options;
+  options.depth_noise_m = 0.004;
+  const Scene scene =
+      render_scene("tall box", {testing::flat_box(1, -0.03, 0.02, 0.0, {0.141, 0.077, 0.163})}, options);
+  const SceneBox& box = scene.boxes.front();
+  const OrganizedCloud cloud = cloud_of(scene);
+  Face rough = rough_face(box, {0.0, 0.0}, 0.0, 0.0);
+  rough.T_base_face.translation() += rough.T_base_face.linear().col(0) * 0.0225;
+  rough.length_m += 0.045;
+  EdgeFitOptions kept;
+  kept.sunken_end_bands = 0;
+  Face long_face = rough;
+  const EdgeFitReport unmoved =
+      EdgeFitter(kept, scene.calibration).fit(long_face, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
+  EXPECT_EQ(unmoved.ends_trimmed, 0);
+  EXPECT_GT(long_face.length_m, box.size.x() + 0.020);
+  Face face = rough;
+  const EdgeFitReport report = EdgeFitter({}, scene.calibration).fit(face, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
+  EXPECT_EQ(report.ends_trimmed, 1);
+  EXPECT_GE(report.sides_snapped, 3);
+  EXPECT_NEAR(face.length_m, box.size.x(), 0.003);
+  EXPECT_LT((face.T_base_face.translation() - true_centre(box)).head<2>().norm(), 0.003);
+  // A rectangle on the box as the depth outline gives it keeps its sides.
+  Face whole = rough_face(box, {0.0, 0.0}, 0.004, 0.0);
+  EXPECT_EQ(EdgeFitter({}, scene.calibration).fit(whole, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0).ends_trimmed, 0);
+}
+
 }  // namespace
 }  // namespace binpick::vision

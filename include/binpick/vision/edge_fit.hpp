@@ -49,6 +49,9 @@ struct EdgeFitOptions {
   double reorient_max_length_m = 0.2;  ///< longer faces are not turned: their depth outline sets the axis well
   bool refit_partial = true;           ///< with 1-2 sides snapped, search again from the rectangle they moved
   double refit_min_move_m = 0.004;     ///< ... when they moved it this much (centre + length + width change)
+  int sunken_end_bands = 2;            ///< a side whose outer bands this many deep lie well below the face moves in
+  double end_band_m = 0.0065;          ///< depth of one such band (about a ToF pixel)
+  double max_end_trim_share = 0.4;     ///< a side moves in by at most this share of the face's extent
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -150,6 +153,17 @@ struct EdgeFitOptions {
             "shift plus the changes of its length and width (m). A rectangle that hardly moved is searched as "
             "before, at the cost of a second fit.",
             schema::range(0.0, 0.1));
+    v.field("sunken_end_bands", sunken_end_bands,
+            "Before the fit, a side moves in over the bands of depth inside it that lie well below the face "
+            "(raised_height_m, or its noise-scaled value), when at least this many of them do: a rectangle cut from "
+            "a region that took in a neighbour's corner can run 40 mm past its box's end, over the floor, beyond "
+            "the side search (search_m). One band is the mixed pixels of a true edge. 0 = never.",
+            schema::range(0, 16));
+    v.field("end_band_m", end_band_m, "Depth of one band for sunken_end_bands (m, about a ToF pixel).",
+            schema::range(0.001, 0.05));
+    v.field("max_end_trim_share", max_end_trim_share,
+            "A side moves in by at most this share of the face's extent across it (sunken_end_bands).",
+            schema::range(0.0, 0.5));
     v.field("reorient_max_length_m", reorient_max_length_m,
             "Only faces up to this long are turned: a longer face's depth outline spans enough pixels to set its "
             "axis, and reading the image around a large face (the bin floor) costs milliseconds (m).",
@@ -167,6 +181,7 @@ struct EdgeFitReport {
   int inward_lines_refused = 0;  ///< inner lines not taken: the depth behind them was still the face
   int raised_points = 0;         ///< depth points inside the rectangle well above the face, left out of the refit
   double turned_deg = 0.0;       ///< the rectangle was turned this much to the image's edge direction first
+  int ends_trimmed = 0;          ///< sides moved in first, off depth well below the face (trim_sunken_ends)
 };
 
 class EdgeFitter {
@@ -185,6 +200,15 @@ class EdgeFitter {
   void read_border(Face& face, const OrganizedCloud& cloud) const;
 
  private:
+  /// The fit from the rectangle as it stands: once, again from a partial fit, or turned to the image's edges.
+  EdgeFitReport fit_rectangle(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude, const cv::Mat& bgr,
+                              double depth_noise_m) const;
+  /// Moves in, before the fit, each side whose outer bands of depth lie well below the face (a rectangle
+  /// that took in the floor beyond a box's end); returns how many sides moved.
+  int trim_sunken_ends(Face& face, const OrganizedCloud& cloud, double depth_noise_m) const;
+  /// The depth grid window under a rectangle (centre, axes, half sides), with a margin of 2 pixels.
+  cv::Rect depth_window(const OrganizedCloud& cloud, const Eigen::Vector3d& centre, const Eigen::Matrix3d& axes,
+                        double half_u, double half_v) const;
   /// One fit of the rectangle as it stands.
   EdgeFitReport fit_once(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude, const cv::Mat& bgr,
                          double depth_noise_m) const;
