@@ -661,6 +661,11 @@ perception:
       # centre's shift plus the changes of its length and width (m). A rectangle that hardly moved
       # is searched as before, at the cost of a second fit. [0 to 0.1]
       refit_min_move_m: 0.004
+      # Side lines within this of where the camera sees the bin wall's foot on the face's plane are
+      # not taken (m): floor against dark wall is a stronger edge than a box's end against the
+      # floor, and lies on the side search of a box 10-20 mm from the wall. A box nearer the wall
+      # hides the foot. 0 = taken. [0 to 0.02]
+      wall_foot_band_m: 0.0015
       # Before the fit, a side moves in over the bands of depth inside it that lie well below the
       # face (raised_height_m, or its noise-scaled value), when at least this many of them do: a
       # rectangle cut from a region that took in a neighbour's corner can run 40 mm past its box's

@@ -437,6 +437,30 @@ cv::Rect EdgeFitter::depth_window(const OrganizedCloud& cloud, const Eigen::Vect
   return {x_lo, y_lo, x_hi - x_lo + 1, y_hi - y_lo + 1};
 }
 
+int EdgeFitter::last_inside_bin(const Eigen::Vector3d& side_point, const Eigen::Vector3d& outward, int reach,
+                                double step) const {
+  const int span = 2 * reach + 1;
+  if (!calibration_.bin) return span - 1;
+  const Transform bin_from_base = calibration_.bin->T_base_bin.inverse();
+  const Eigen::Vector3d camera = bin_from_base * T_base_rgb_.translation();
+  // Where the camera's ray through a point meets the floor (bin frame, z = 0): over the floor, the
+  // image shows the floor or what stands on it there; past the wall's foot, the wall (or a box).
+  const auto seen_over_floor = [&](int i) {
+    const Eigen::Vector3d p = bin_from_base * (side_point + outward * ((i - reach) * step));
+    if (camera.z() <= p.z() + 1e-6) return true;
+    const Eigen::Vector3d on_floor = camera + (p - camera) * (camera.z() / (camera.z() - p.z()));
+    return calibration_.bin->over_floor(on_floor);
+  };
+  if (seen_over_floor(span - 1)) return span - 1;
+  if (!seen_over_floor(0)) return -1;
+  int inside = 0, outside = span - 1;  // seen_over_floor(inside) holds, seen_over_floor(outside) does not
+  while (outside - inside > 1) {
+    const int middle = (inside + outside) / 2;
+    (seen_over_floor(middle) ? inside : outside) = middle;
+  }
+  return inside;
+}
+
 int EdgeFitter::trim_sunken_ends(Face& face, const OrganizedCloud& cloud, double depth_noise_m) const {
   if (options_.sunken_end_bands <= 0 || face.length_m <= 0.0 || face.width_m <= 0.0) return 0;
   const Eigen::Matrix3d axes = face.T_base_face.linear();
@@ -671,6 +695,33 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
     }
     const int usable = static_cast<int>(std::count(line_ok.begin(), line_ok.end(), true));
     if (usable < 3) continue;
+    // Where the camera sees the bin wall's foot on the face's plane: floor against dark wall, a
+    // stronger edge than a box's end against the floor. A box 10-20 mm from the wall has it on its
+    // side search, and lines through it are not taken; a box nearer the wall hides the foot, and
+    // its own edge lies beyond it.
+    int foot_lo = span, foot_hi = -1;
+    for (int j = 0; j < lines && options_.wall_foot_band_m > 0.0; ++j) {
+      if (!line_ok[static_cast<std::size_t>(j)]) continue;
+      const Eigen::Vector3d base =
+          centre + along * along_m[static_cast<std::size_t>(j)] + outward * half[static_cast<std::size_t>(axis)];
+      const int foot = last_inside_bin(base, outward, reach, step) + 1;
+      if (foot <= 0 || foot >= span) {
+        foot_lo = span;  // the foot is off this line: no band
+        foot_hi = -1;
+        break;
+      }
+      foot_lo = std::min(foot_lo, foot);
+      foot_hi = std::max(foot_hi, foot);
+    }
+    // The foot is one line along the side where the side runs along the wall; well inside the depth
+    // rectangle, the face hides it.
+    const int foot_band = static_cast<int>(std::lround(options_.wall_foot_band_m / step));
+    if (foot_hi - foot_lo > 2 * foot_band || foot_hi < reach / 3) {
+      foot_lo = span;
+      foot_hi = -1;
+    }
+    foot_lo -= foot_band;
+    foot_hi += foot_band;
     // The straight line (shift, slope) with the most capped colour change along it.
     // Slopes in steps that move the side's ends by one sample, at most 8 each way.
     const double max_slope = std::tan(options_.max_slope_deg * kDegToRad);
@@ -745,6 +796,7 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
         offsets_for(slope);
         score_all_starts();
         for (int i0 = std::max(0, first_i0); i0 <= std::min(last_i0, span - 1); ++i0) {
+          if (i0 >= foot_lo && i0 <= foot_hi) continue;
           const int clear = row_clear[static_cast<std::size_t>(i0)];
           const double strength_share = row_sum[static_cast<std::size_t>(i0)] / (cap * usable);
           const double score =

@@ -128,6 +128,18 @@ nlohmann::json judge_pressed_bin(const fs::path& root, int seed, const std::stri
   return nlohmann::json::parse(in);
 }
 
+TEST_F(DetectionTools, TheBinWallsFootIsNotTakenForTheEndOfABoxBesideIt) {
+  // Fresh adjacent seed 1008: low cartons 11-22 mm from the bin walls. The walls' foot, floor against
+  // dark wall, lay on their ends' side search and pulled those ends out by 9-15 mm.
+  const nlohmann::json across =
+      judge_pressed_bin(root_, 1008, "perception: {fast: {edge_fit: {wall_foot_band_m: 0}}}\n");
+  EXPECT_GT(across["overall"]["centre_max_mm"].get<double>(), 6.0);
+  const nlohmann::json kept_off = judge_pressed_bin(root_, 1008, "perception: {}\n");
+  EXPECT_EQ(kept_off["overall"]["count"], across["overall"]["count"]);
+  EXPECT_LT(kept_off["overall"]["centre_max_mm"].get<double>(), 3.0);
+  EXPECT_LT(kept_off["overall"]["centre_mean_mm"].get<double>(), 1.5);
+}
+
 TEST_F(DetectionTools, PressedCartonsGrownIntoOneRegionAreCutAlongTheSeamsBetweenThem) {
   // Regressions from the fresh adjacent sets (bench/perception_sets.sh). Seed 506: glossy cartons whose
   // region is not a rectangle; the cut through its corner along its rectangle, where the colour image

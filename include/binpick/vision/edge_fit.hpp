@@ -49,6 +49,7 @@ struct EdgeFitOptions {
   double reorient_max_length_m = 0.2;  ///< longer faces are not turned: their depth outline sets the axis well
   bool refit_partial = true;           ///< with 1-2 sides snapped, search again from the rectangle they moved
   double refit_min_move_m = 0.004;     ///< ... when they moved it this much (centre + length + width change)
+  double wall_foot_band_m = 0.0015;    ///< side lines this near the bin wall's foot as seen are not taken (0: off)
   int sunken_end_bands = 2;            ///< a side whose outer bands this many deep lie well below the face moves in
   double end_band_m = 0.0065;          ///< depth of one such band (about a ToF pixel)
   double max_end_trim_share = 0.4;     ///< a side moves in by at most this share of the face's extent
@@ -153,6 +154,11 @@ struct EdgeFitOptions {
             "shift plus the changes of its length and width (m). A rectangle that hardly moved is searched as "
             "before, at the cost of a second fit.",
             schema::range(0.0, 0.1));
+    v.field("wall_foot_band_m", wall_foot_band_m,
+            "Side lines within this of where the camera sees the bin wall's foot on the face's plane are not taken "
+            "(m): floor against dark wall is a stronger edge than a box's end against the floor, and lies on the "
+            "side search of a box 10-20 mm from the wall. A box nearer the wall hides the foot. 0 = taken.",
+            schema::range(0.0, 0.02));
     v.field("sunken_end_bands", sunken_end_bands,
             "Before the fit, a side moves in over the bands of depth inside it that lie well below the face "
             "(raised_height_m, or its noise-scaled value), when at least this many of them do: a rectangle cut from "
@@ -206,6 +212,9 @@ class EdgeFitter {
   /// Moves in, before the fit, each side whose outer bands of depth lie well below the face (a rectangle
   /// that took in the floor beyond a box's end); returns how many sides moved.
   int trim_sunken_ends(Face& face, const OrganizedCloud& cloud, double depth_noise_m) const;
+  /// The last sample index (0 .. 2 reach) along a side's search line, from `side_point` out along `outward`
+  /// by `step`, that the camera sees over the bin floor; -1 when none is.
+  int last_inside_bin(const Eigen::Vector3d& side_point, const Eigen::Vector3d& outward, int reach, double step) const;
   /// The depth grid window under a rectangle (centre, axes, half sides), with a margin of 2 pixels.
   cv::Rect depth_window(const OrganizedCloud& cloud, const Eigen::Vector3d& centre, const Eigen::Matrix3d& axes,
                         double half_u, double half_v) const;
