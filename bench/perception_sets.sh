@@ -39,7 +39,8 @@ out=$1; shift
 # rendered in the fifteenth session to check its seam rule; 1201 and up in the
 # sixteenth, to set its print-cut threshold unseen; 1301 and up at the start of
 # the seventeenth, to measure the code as it stood on scenes it was not tuned on
-# (then tuned on); 1401 and up later in it, to measure its changes unseen.
+# (then tuned on); 1401 and up later in it, to measure its changes unseen; 1501
+# and up at the end of the nineteenth, to measure its changes unseen.
 declare -A flags=(
   [cluttered]="--scene cluttered --frames 2"
   [adjacent]="--scene adjacent --frames 2"
@@ -68,6 +69,8 @@ declare -A flags=(
   [fresh9-adjacent]="--scene adjacent --frames 1"
   [fresh10-cluttered]="--scene cluttered --frames 1"
   [fresh10-adjacent]="--scene adjacent --frames 1"
+  [fresh11-cluttered]="--scene cluttered --frames 1"
+  [fresh11-adjacent]="--scene adjacent --frames 1"
 )
 declare -A seeds=(
   [cluttered]="11 13" [adjacent]="11 21" [adjacent-avg4]="11 21"
@@ -81,12 +84,13 @@ declare -A seeds=(
   [fresh8-cluttered]="1201 1232" [fresh8-adjacent]="1201 1216"
   [fresh9-cluttered]="1301 1332" [fresh9-adjacent]="1301 1316"
   [fresh10-cluttered]="1401 1432" [fresh10-adjacent]="1401 1416"
+  [fresh11-cluttered]="1501 1532" [fresh11-adjacent]="1501 1516"
 )
 order=(cluttered adjacent adjacent-avg4 heldout-cluttered heldout-adjacent heldout-stacked tilted noise-1.5 noise-2
   fresh-cluttered fresh-adjacent fresh2-cluttered fresh3-cluttered fresh4-cluttered fresh4-adjacent
   fresh5-cluttered fresh5-adjacent fresh6-cluttered fresh6-adjacent fresh7-cluttered fresh7-adjacent
   fresh8-cluttered fresh8-adjacent fresh9-cluttered fresh9-adjacent
-  fresh10-cluttered fresh10-adjacent)
+  fresh10-cluttered fresh10-adjacent fresh11-cluttered fresh11-adjacent)
 sets=("$@")
 [[ ${#sets[@]} -eq 0 ]] && sets=("${order[@]}")
 for set in "${sets[@]}"; do
