@@ -695,33 +695,24 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
     }
     const int usable = static_cast<int>(std::count(line_ok.begin(), line_ok.end(), true));
     if (usable < 3) continue;
-    // Where the camera sees the bin wall's foot on the face's plane: floor against dark wall, a
-    // stronger edge than a box's end against the floor. A box 10-20 mm from the wall has it on its
-    // side search, and lines through it are not taken; a box nearer the wall hides the foot, and
-    // its own edge lies beyond it.
-    int foot_lo = span, foot_hi = -1;
-    for (int j = 0; j < lines && options_.wall_foot_band_m > 0.0; ++j) {
+    // Where the camera sees the bin wall's foot on the face's plane, per sample line: floor against
+    // dark wall, a stronger edge than a box's end against the floor. A box 10-20 mm from the wall has
+    // it on its side search, and a line along it is not taken; a box nearer the wall hides the foot
+    // (it lies well inside the depth rectangle), and its own edge lies beyond it.
+    std::vector<int> foot_of_line(static_cast<std::size_t>(lines), -1);
+    bool foot_seen = options_.wall_foot_band_m > 0.0;
+    int foot_hi = -1;
+    for (int j = 0; j < lines && foot_seen; ++j) {
       if (!line_ok[static_cast<std::size_t>(j)]) continue;
       const Eigen::Vector3d base =
           centre + along * along_m[static_cast<std::size_t>(j)] + outward * half[static_cast<std::size_t>(axis)];
       const int foot = last_inside_bin(base, outward, reach, step) + 1;
-      if (foot <= 0 || foot >= span) {
-        foot_lo = span;  // the foot is off this line: no band
-        foot_hi = -1;
-        break;
-      }
-      foot_lo = std::min(foot_lo, foot);
+      foot_seen = foot > 0 && foot < span;
+      foot_of_line[static_cast<std::size_t>(j)] = foot;
       foot_hi = std::max(foot_hi, foot);
     }
-    // The foot is one line along the side where the side runs along the wall; well inside the depth
-    // rectangle, the face hides it.
+    foot_seen = foot_seen && foot_hi >= reach / 3;
     const int foot_band = static_cast<int>(std::lround(options_.wall_foot_band_m / step));
-    if (foot_hi - foot_lo > 2 * foot_band || foot_hi < reach / 3) {
-      foot_lo = span;
-      foot_hi = -1;
-    }
-    foot_lo -= foot_band;
-    foot_hi += foot_band;
     // The straight line (shift, slope) with the most capped colour change along it.
     // Slopes in steps that move the side's ends by one sample, at most 8 each way.
     const double max_slope = std::tan(options_.max_slope_deg * kDegToRad);
@@ -787,6 +778,16 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
         first = end;
       }
     };
+    // Whether the line from start `i0` at the current slope runs within foot_band of the wall's foot
+    // on half the lines or more.
+    const auto along_the_foot = [&](int i0) {
+      std::size_t near = 0;
+      for (std::size_t k = 0; k < used_lines.size(); ++k) {
+        const int foot = foot_of_line[static_cast<std::size_t>(used_lines[k])];
+        if (std::abs(i0 + shift_of_line[k] - foot) <= foot_band) ++near;
+      }
+      return 2 * near >= used_lines.size();
+    };
     // The straight line (shift, slope) of best score starting at sample `first_i0` to `last_i0`.
     const auto strongest_line = [&](int first_i0, int last_i0, SideLine& line, int& line_i0) {
       double best_score = -1e9;
@@ -796,7 +797,7 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
         offsets_for(slope);
         score_all_starts();
         for (int i0 = std::max(0, first_i0); i0 <= std::min(last_i0, span - 1); ++i0) {
-          if (i0 >= foot_lo && i0 <= foot_hi) continue;
+          if (foot_seen && along_the_foot(i0)) continue;
           const int clear = row_clear[static_cast<std::size_t>(i0)];
           const double strength_share = row_sum[static_cast<std::size_t>(i0)] / (cap * usable);
           const double score =

@@ -138,6 +138,14 @@ TEST_F(DetectionTools, TheBinWallsFootIsNotTakenForTheEndOfABoxBesideIt) {
   EXPECT_EQ(kept_off["overall"]["count"], across["overall"]["count"]);
   EXPECT_LT(kept_off["overall"]["centre_max_mm"].get<double>(), 3.0);
   EXPECT_LT(kept_off["overall"]["centre_mean_mm"].get<double>(), 1.5);
+  // Fresh adjacent seed 1401: a carton turned 1.7 deg against the wall 20 mm away, so the foot's
+  // distance changes by 4 mm along its side; read line by line, the foot is still kept off.
+  const nlohmann::json turned_across =
+      judge_pressed_bin(root_, 1401, "perception: {fast: {edge_fit: {wall_foot_band_m: 0}}}\n");
+  EXPECT_GT(turned_across["overall"]["centre_max_mm"].get<double>(), 6.0);
+  const nlohmann::json turned = judge_pressed_bin(root_, 1401, "perception: {}\n");
+  EXPECT_EQ(turned["overall"]["count"], turned_across["overall"]["count"]);
+  EXPECT_LT(turned["overall"]["centre_max_mm"].get<double>(), 3.0);
 }
 
 TEST_F(DetectionTools, PressedCartonsGrownIntoOneRegionAreCutAlongTheSeamsBetweenThem) {
