@@ -511,12 +511,7 @@ int EdgeFitter::trim_sunken_ends(Face& face, const OrganizedCloud& cloud, double
   face.T_base_face.translation() += axes.col(0) * du + axes.col(1) * dv;
   face.length_m -= moved[0] + moved[1];
   face.width_m -= moved[2] + moved[3];
-  if (face.width_m > face.length_m) {
-    // The long side is now the other axis: turn the frame by 90 degrees about its normal.
-    face.T_base_face.linear().col(0) = axes.col(1);
-    face.T_base_face.linear().col(1) = axes.col(2).cross(axes.col(1));
-    std::swap(face.length_m, face.width_m);
-  }
+  keep_long_side_on_x(face);
   return sides;
 }
 

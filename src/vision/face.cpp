@@ -143,6 +143,15 @@ std::vector<cv::Point2f> hull_candidates(const std::vector<cv::Point2f>& points)
 
 }  // namespace
 
+void keep_long_side_on_x(Face& face) {
+  if (face.width_m <= face.length_m) return;
+  const Eigen::Vector3d x = face.T_base_face.linear().col(1);
+  const Eigen::Vector3d z = face.T_base_face.linear().col(2);
+  face.T_base_face.linear().col(0) = x;
+  face.T_base_face.linear().col(1) = z.cross(x);
+  std::swap(face.length_m, face.width_m);
+}
+
 void frame_from_outline(const std::vector<Eigen::Vector3d>& outline, const Plane& plane, double pad_m, Face& face) {
   // An in-plane basis: base x projected on the plane (or y when the plane faces sideways).
   const Eigen::Vector3d& n = plane.normal;

@@ -1362,23 +1362,14 @@ std::vector<Face> SeamSplitter::cut(const Face& face, const cv::Mat& bgr,
       const double lo = side < 0 ? -extent / 2.0 : best_position;
       const double hi = side < 0 ? best_position : extent / 2.0;
       part.T_base_face.translation() = current.T_base_face.translation() + axis * ((lo + hi) / 2.0);
-      double length = best_axis == 0 ? hi - lo : current.length_m;
-      double width = best_axis == 0 ? current.width_m : hi - lo;
-      if (width > length) {
-        // The part's long side is now the other axis: turn the frame by 90 degrees about z.
-        std::swap(length, width);
-        const Eigen::Vector3d x = part.T_base_face.linear().col(1);
-        const Eigen::Vector3d z = part.T_base_face.linear().col(2);
-        part.T_base_face.linear().col(0) = x;
-        part.T_base_face.linear().col(1) = z.cross(x);
-      }
-      part.length_m = length;
-      part.width_m = width;
+      part.length_m = best_axis == 0 ? hi - lo : current.length_m;
+      part.width_m = best_axis == 0 ? current.width_m : hi - lo;
+      keep_long_side_on_x(part);
       part.support.clear();
       const Transform inverse = part.T_base_face.inverse();
       for (const auto& p : current.support) {
         const Eigen::Vector3d q = inverse * p.cast<double>();
-        if (std::abs(q.x()) <= length / 2.0 && std::abs(q.y()) <= width / 2.0) part.support.push_back(p);
+        if (std::abs(q.x()) <= part.length_m / 2.0 && std::abs(q.y()) <= part.width_m / 2.0) part.support.push_back(p);
       }
       part.mask_rgb_polygon.clear();
       part.rgb_outline = true;

@@ -82,14 +82,7 @@ std::vector<int> OverlapTrimmer::trim(std::vector<Face>& faces, const std::vecto
     const Eigen::Vector3d axis = larger.T_base_face.linear().col(best.axis);
     larger.T_base_face.translation() += axis * (best.sign * (best.to_m - half[a]) / 2.0);
     (a == 0 ? larger.length_m : larger.width_m) = extent;
-    if (larger.width_m > larger.length_m) {
-      // The long side is now the other axis: turn the frame by 90 degrees about its normal.
-      const Eigen::Vector3d x = larger.T_base_face.linear().col(1);
-      const Eigen::Vector3d z = larger.T_base_face.linear().col(2);
-      larger.T_base_face.linear().col(0) = x;
-      larger.T_base_face.linear().col(1) = z.cross(x);
-      std::swap(larger.length_m, larger.width_m);
-    }
+    keep_long_side_on_x(larger);
     cut[static_cast<std::size_t>(p)] = true;
     cut_faces.push_back(p);
   }

@@ -66,4 +66,8 @@ bool back_project_onto_plane(const CameraIntrinsics& rgb, const Transform& T_rgb
 /// `pad_m` is added to both sides (the half pixel a sampled outline misses).
 void frame_from_outline(const std::vector<Eigen::Vector3d>& outline, const Plane& plane, double pad_m, Face& face);
 
+/// Keeps x along the long side once a cut changed the face's size: where the width is now the
+/// larger, the frame turns by 90 degrees about its normal and length and width swap.
+void keep_long_side_on_x(Face& face);
+
 }  // namespace binpick::vision
