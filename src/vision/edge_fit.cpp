@@ -693,7 +693,8 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
     // Where the camera sees the bin wall's foot on the face's plane, per sample line: floor against
     // dark wall, a stronger edge than a box's end against the floor. A box 10-20 mm from the wall has
     // it on its side search, and a line along it is not taken; a box nearer the wall hides the foot
-    // (it lies well inside the depth rectangle), and its own edge lies beyond it.
+    // (it falls more than a third of the search inside the depth rectangle), and its own edge lies
+    // beyond it.
     std::vector<int> foot_of_line(static_cast<std::size_t>(lines), -1);
     bool foot_seen = options_.wall_foot_band_m > 0.0;
     int foot_hi = -1;
