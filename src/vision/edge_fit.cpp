@@ -461,13 +461,17 @@ int EdgeFitter::last_inside_bin(const Eigen::Vector3d& side_point, const Eigen::
   return inside;
 }
 
+double EdgeFitter::off_face_height_m(double depth_noise_m) const {
+  return std::max(options_.raised_height_m, options_.raised_noise_sigmas * depth_noise_m);
+}
+
 int EdgeFitter::trim_sunken_ends(Face& face, const OrganizedCloud& cloud, double depth_noise_m) const {
   if (options_.sunken_end_bands <= 0 || face.length_m <= 0.0 || face.width_m <= 0.0) return 0;
   const Eigen::Matrix3d axes = face.T_base_face.linear();
   const Eigen::Vector3d centre = face.T_base_face.translation();
   const std::array<double, 2> half{face.length_m / 2.0, face.width_m / 2.0};
   const double band = options_.end_band_m;
-  const double below_m = std::max(options_.raised_height_m, options_.raised_noise_sigmas * depth_noise_m);
+  const double below_m = off_face_height_m(depth_noise_m);
   // Per side (u+, u-, v+, v-) and band inwards from it: depth points at the face's level and well below it.
   constexpr int kMaxBands = 16;
   std::array<std::array<int, kMaxBands>, 4> level{}, below{};
@@ -908,7 +912,7 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
     // Points well above the face lie on something lying on it, points well below show through a
     // hole in it: neither is the face. Both are counted. "Well" is beyond the noise of a single frame
     // of a noisier sensor too: at 2 % of range a tenth of a free face's pixels lie 30 mm off it.
-    const double raised_m = std::max(options_.raised_height_m, options_.raised_noise_sigmas * depth_noise_m);
+    const double raised_m = off_face_height_m(depth_noise_m);
     std::vector<WeightedPoint> inside;
     int measured = 0, sunken = 0;
     for (int y = window.y; y < window.y + window.height; ++y) {

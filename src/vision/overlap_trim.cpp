@@ -4,11 +4,11 @@
 #include <array>
 #include <cmath>
 
+#include "binpick/core/transform.hpp"
+
 namespace binpick::vision {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 /// Where `smaller` cuts `larger` back: along larger's axis `axis`, on the side `sign`, to `to_m`
 /// (in larger's frame, outward along sign * axis).
@@ -31,7 +31,7 @@ std::vector<int> OverlapTrimmer::trim(std::vector<Face>& faces, const std::vecto
   std::vector<int> by_area = candidates;
   std::stable_sort(by_area.begin(), by_area.end(), [&](int a, int b) { return area(a) > area(b); });
   std::vector<bool> cut(faces.size(), false);
-  const double max_turn = options_.max_turn_deg * kPi / 180.0;
+  const double max_turn = deg_to_rad(options_.max_turn_deg);
   const double cos_turn = std::cos(max_turn);
   for (const int p : by_area) {
     Face& larger = faces[static_cast<std::size_t>(p)];

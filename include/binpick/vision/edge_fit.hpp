@@ -209,6 +209,9 @@ class EdgeFitter {
   /// The fit from the rectangle as it stands: once, again from a partial fit, or turned to the image's edges.
   EdgeFitReport fit_rectangle(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude, const cv::Mat& bgr,
                               double depth_noise_m) const;
+  /// How far above or below the face's plane a depth point is not the face (raised_height_m, or
+  /// raised_noise_sigmas times the frame's noise when that is farther).
+  double off_face_height_m(double depth_noise_m) const;
   /// Moves in, before the fit, each side whose outer bands of depth lie well below the face (a rectangle
   /// that took in the floor beyond a box's end); returns how many sides moved.
   int trim_sunken_ends(Face& face, const OrganizedCloud& cloud, double depth_noise_m) const;
