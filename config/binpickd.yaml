@@ -677,6 +677,22 @@ perception:
       # A side moves in by at most this share of the face's extent across it (sunken_end_bands). [0
       # to 0.5]
       max_end_trim_share: 0.4
+      # Before the fit, a side moves out over the bands of end_band_m outside it where the sensor
+      # has no depth, when at least this many of them are such holes and the depth beyond them is
+      # not the face's level: glossy film saturates the ToF over part of a top, and the region grown
+      # from depth ends at the hole, up to 60 mm short of the box's end and beyond the side search
+      # (search_m). The fit keeps the moved side only when it snaps at least three sides there. 0 =
+      # never. [0 to 32]
+      hole_end_bands: 2
+      # A band outside a side is a hole where at least this share of its samples has no depth
+      # (hole_end_bands). [0.05 to 1]
+      hole_share: 0.5
+      # A side moves out over holes by at most this much (m, hole_end_bands). [0 to 0.2]
+      max_hole_extension_m: 0.08
+      # Sides move out over holes only when at least this share of the depth inside the face is
+      # holes too: the ToF loses a glossy top in specks as well as over its specular patch, and
+      # beside a matte face a hole is another box's (hole_end_bands). [0 to 1]
+      min_own_hole_share: 0.05
       # Only faces up to this long are turned: a longer face's depth outline spans enough pixels to
       # set its axis, and reading the image around a large face (the bin floor) costs milliseconds
       # (m). [0 to 2]

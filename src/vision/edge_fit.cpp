@@ -272,15 +272,19 @@ bool EdgeFitter::to_pixel(const Eigen::Vector3d& p, cv::Point2d& uv) const {
   return true;
 }
 
-std::optional<std::size_t> EdgeFitter::depth_pixel(const OrganizedCloud& cloud, const Eigen::Vector3d& p) const {
+std::optional<std::size_t> EdgeFitter::depth_grid_pixel(const OrganizedCloud& cloud, const Eigen::Vector3d& p) const {
   const Eigen::Vector3d q = T_depth_base_ * p;
   if (q.z() <= 0.0) return std::nullopt;
   const Eigen::Vector2d uv = calibration_.depth.project(q);
   const int x = static_cast<int>(std::lround(uv.x()));
   const int y = static_cast<int>(std::lround(uv.y()));
   if (x < 0 || y < 0 || x >= cloud.width || y >= cloud.height) return std::nullopt;
-  const auto index = static_cast<std::size_t>(cloud.index(x, y));
-  if (!cloud.valid(index)) return std::nullopt;
+  return static_cast<std::size_t>(cloud.index(x, y));
+}
+
+std::optional<std::size_t> EdgeFitter::depth_pixel(const OrganizedCloud& cloud, const Eigen::Vector3d& p) const {
+  const std::optional<std::size_t> index = depth_grid_pixel(cloud, p);
+  if (!index || !cloud.valid(*index)) return std::nullopt;
   return index;
 }
 
@@ -519,11 +523,104 @@ int EdgeFitter::trim_sunken_ends(Face& face, const OrganizedCloud& cloud, double
   return sides;
 }
 
+int EdgeFitter::extend_over_holes(const Face& face, const OrganizedCloud& cloud, Face& extended) const {
+  if (options_.hole_end_bands <= 0 || face.length_m <= 0.0 || face.width_m <= 0.0) return 0;
+  const Eigen::Matrix3d axes = face.T_base_face.linear();
+  const Eigen::Vector3d centre = face.T_base_face.translation();
+  const Eigen::Vector3d up = axes.col(2);
+  const std::array<double, 2> half{face.length_m / 2.0, face.width_m / 2.0};
+  const double band = options_.end_band_m;
+  const double level_m = options_.border_height_m;
+  const int max_bands = static_cast<int>(options_.max_hole_extension_m / band);
+  std::optional<Transform> bin_from_base;
+  if (calibration_.bin) bin_from_base = calibration_.bin->T_base_bin.inverse();
+  // A hole that is the face's own shows where the face's depth has holes too: the ToF loses a glossy
+  // top in specks as well as over its specular patch. Beside a matte face, a hole is another box's.
+  {
+    int holes = 0, samples = 0;
+    const double spacing = options_.end_band_m;
+    // Well inside the rectangle, whose sides may still lie a centimetre off over a neighbour's hole.
+    constexpr double kInner = 0.7;
+    for (double u = -kInner * half[0]; u <= kInner * half[0]; u += spacing) {
+      for (double v = -kInner * half[1]; v <= kInner * half[1]; v += spacing) {
+        const std::optional<std::size_t> index = depth_grid_pixel(cloud, centre + axes.col(0) * u + axes.col(1) * v);
+        if (!index) continue;
+        ++samples;
+        if (!cloud.valid(*index)) ++holes;
+      }
+    }
+    if (samples == 0 || holes < options_.min_own_hole_share * samples) return 0;
+  }
+  std::array<double, 4> moved{};
+  int sides = 0;
+  for (int side = 0; side < 4; ++side) {
+    const auto axis = static_cast<std::size_t>(side / 2);
+    const Eigen::Vector3d outward = axes.col(static_cast<Eigen::Index>(axis)) * (side % 2 == 0 ? 1.0 : -1.0);
+    const Eigen::Vector3d along = axes.col(static_cast<Eigen::Index>(1 - axis));
+    const double half_along = 0.9 * half[1 - axis];
+    const int lines = std::max(3, static_cast<int>(2.0 * half_along / options_.end_band_m));
+    // Per band outwards: samples without depth, and measured ones at the face's level.
+    int k = 0;
+    bool beyond_is_off_level = false;
+    for (; k <= max_bands; ++k) {
+      int holes = 0, measured = 0, level = 0;
+      bool left_bin = false;
+      for (int j = 0; j < lines && !left_bin; ++j) {
+        const double t = -half_along + (j + 0.5) * (2.0 * half_along / lines);
+        const Eigen::Vector3d p = centre + along * t + outward * (half[axis] + (k + 0.5) * band);
+        // The bin's walls and their dark feet are no box; a hole running up to them is not followed.
+        if (bin_from_base && !calibration_.bin->over_floor(*bin_from_base * p)) left_bin = true;
+        const std::optional<std::size_t> index = depth_grid_pixel(cloud, p);
+        if (!index) {
+          left_bin = true;
+        } else if (!cloud.valid(*index)) {
+          ++holes;
+        } else {
+          ++measured;
+          if (std::abs(up.dot(cloud.points[*index].cast<double>() - centre)) <= level_m) ++level;
+        }
+      }
+      if (left_bin) break;
+      if (holes >= options_.hole_share * (holes + measured)) continue;
+      // Depth again: where it is the face's level the face goes on past the hole, which is then
+      // inside it, not at its end.
+      beyond_is_off_level = 2 * level < measured;
+      break;
+    }
+    if (k < options_.hole_end_bands || k > max_bands || !beyond_is_off_level) continue;
+    moved[static_cast<std::size_t>(side)] = k * band;
+    ++sides;
+  }
+  if (sides == 0) return 0;
+  const double du = (moved[0] - moved[1]) / 2.0, dv = (moved[2] - moved[3]) / 2.0;
+  extended = face;
+  extended.T_base_face.translation() += axes.col(0) * du + axes.col(1) * dv;
+  extended.length_m += moved[0] + moved[1];
+  extended.width_m += moved[2] + moved[3];
+  keep_long_side_on_x(extended);
+  return sides;
+}
+
 EdgeFitReport EdgeFitter::fit(Face& face, const OrganizedCloud& cloud, const cv::Mat& amplitude, const cv::Mat& bgr,
                               double depth_noise_m) const {
-  const int ends_trimmed = options_.enabled ? trim_sunken_ends(face, cloud, depth_noise_m) : 0;
+  if (!options_.enabled) return fit_rectangle(face, cloud, amplitude, bgr, depth_noise_m);
+  // Over a hole the side is a guess until the image confirms it: the moved rectangle is kept only
+  // when its fit snaps three sides or more, and at least as many as the rectangle as it was.
+  Face extended;
+  const int over_holes = extend_over_holes(face, cloud, extended);
+  const int ends_trimmed = trim_sunken_ends(face, cloud, depth_noise_m);
   EdgeFitReport report = fit_rectangle(face, cloud, amplitude, bgr, depth_noise_m);
   report.ends_trimmed = ends_trimmed;
+  if (over_holes > 0) {
+    const int extended_trimmed = trim_sunken_ends(extended, cloud, depth_noise_m);
+    EdgeFitReport extended_report = fit_rectangle(extended, cloud, amplitude, bgr, depth_noise_m);
+    if (extended_report.sides_snapped >= 3 && extended_report.sides_snapped >= report.sides_snapped) {
+      face = std::move(extended);
+      report = extended_report;
+      report.ends_trimmed = extended_trimmed;
+      report.sides_over_holes = over_holes;
+    }
+  }
   return report;
 }
 

@@ -5,6 +5,7 @@
 #include "binpick/vision/edge_fit.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -479,6 +480,81 @@ TEST(EdgeFit, AnEndOverTheFloorBeyondTheSearchIsMovedInFirst) {
   // A rectangle on the box as the depth outline gives it keeps its sides.
   Face whole = rough_face(box, {0.0, 0.0}, 0.004, 0.0);
   EXPECT_EQ(EdgeFitter({}, scene.calibration).fit(whole, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0).ends_trimmed, 0);
+}
+
+/// `scene`'s depth without measurements where its first box's top lies beyond `lost_from_m` along
+/// the box's x axis (a specular patch the ToF lost), and with every tenth pixel of the rest of the
+/// top lost too when `speckled` (the specks glossy film gives).
+cv::Mat depth_with_a_lost_end(const Scene& scene, double lost_from_m, bool speckled) {
+  const SceneBox& box = scene.boxes.front();
+  const OrganizedCloud cloud = cloud_of(scene);
+  cv::Mat depth = scene.frames.depth.depth.clone();
+  const Transform box_from_base = box.T_base_box.inverse();
+  for (int v = 0; v < cloud.height; ++v) {
+    for (int u = 0; u < cloud.width; ++u) {
+      const auto i = static_cast<std::size_t>(cloud.index(u, v));
+      if (!cloud.valid(i)) continue;
+      const Eigen::Vector3d q = box_from_base * cloud.points[i].cast<double>();
+      if (std::abs(q.z() - box.size.z() / 2.0) > 0.01 || std::abs(q.x()) > box.size.x() / 2.0 ||
+          std::abs(q.y()) > box.size.y() / 2.0) {
+        continue;
+      }
+      if (q.x() > lost_from_m || (speckled && (7 * u + 3 * v) % 10 == 0)) depth.at<std::uint16_t>(v, u) = 0;
+    }
+  }
+  return depth;
+}
+
+// Glossy film saturates the ToF over part of a top: the region grown from depth ends at the hole,
+// 60 mm short of the box's end and beyond the side search. The side moves out over the hole, and the
+// fit snaps it to the box's end in the image.
+TEST(EdgeFit, AnEndTheDepthLostIsFoundAcrossTheHole) {
+  testing::SceneOptions options;
+  options.depth_noise_m = 0.004;
+  Scene scene = render_scene("glossy box", {testing::flat_box(1, 0.02, -0.01, 15.0, {0.16, 0.07, 0.06})}, options);
+  const SceneBox& box = scene.boxes.front();
+  constexpr double kLost = 0.06;
+  const double lost_from = box.size.x() / 2.0 - kLost;
+  scene.frames.depth.depth = depth_with_a_lost_end(scene, lost_from, true);
+  const OrganizedCloud cloud = cloud_of(scene);
+  // The depth rectangle: the part of the top that kept its depth.
+  Face rough = rough_face(box, {0.0, 0.0}, 0.0, 0.0);
+  rough.T_base_face.translation() -= rough.T_base_face.linear().col(0) * (kLost / 2.0);
+  rough.length_m -= kLost;
+
+  EdgeFitOptions kept;
+  kept.hole_end_bands = 0;
+  Face short_face = rough;
+  const EdgeFitReport unmoved =
+      EdgeFitter(kept, scene.calibration).fit(short_face, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
+  EXPECT_EQ(unmoved.sides_over_holes, 0);
+  EXPECT_LT(short_face.length_m, box.size.x() - 0.04);
+
+  Face face = rough;
+  const EdgeFitReport report = EdgeFitter({}, scene.calibration).fit(face, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
+  EXPECT_EQ(report.sides_over_holes, 1);
+  EXPECT_GE(report.sides_snapped, 3);
+  EXPECT_NEAR(face.length_m, box.size.x(), 0.003);
+  EXPECT_NEAR(face.width_m, box.size.y(), 0.003);
+  EXPECT_LT((face.T_base_face.translation() - true_centre(box)).head<2>().norm(), 0.003);
+}
+
+// A hole beside a face whose own depth is whole is another surface's (a glossy box next to a matte
+// one): the matte face keeps its side.
+TEST(EdgeFit, AHoleBesideAWholeFaceIsNotTheFaces) {
+  testing::SceneOptions options;
+  options.depth_noise_m = 0.004;
+  Scene scene = render_scene("matte box", {testing::flat_box(1, 0.02, -0.01, 15.0, {0.16, 0.07, 0.06})}, options);
+  const SceneBox& box = scene.boxes.front();
+  constexpr double kLost = 0.06;
+  scene.frames.depth.depth = depth_with_a_lost_end(scene, box.size.x() / 2.0 - kLost, false);
+  const OrganizedCloud cloud = cloud_of(scene);
+  Face face = rough_face(box, {0.0, 0.0}, 0.0, 0.0);
+  face.T_base_face.translation() -= face.T_base_face.linear().col(0) * (kLost / 2.0);
+  face.length_m -= kLost;
+  const EdgeFitReport report = EdgeFitter({}, scene.calibration).fit(face, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
+  EXPECT_EQ(report.sides_over_holes, 0);
+  EXPECT_LT(face.length_m, box.size.x() - 0.04);
 }
 
 }  // namespace

@@ -53,6 +53,10 @@ struct EdgeFitOptions {
   int sunken_end_bands = 2;            ///< a side whose outer bands this many deep lie well below the face moves in
   double end_band_m = 0.0065;          ///< depth of one such band (about a ToF pixel)
   double max_end_trim_share = 0.4;     ///< a side moves in by at most this share of the face's extent
+  int hole_end_bands = 2;              ///< a side whose outer bands this many deep show no depth moves out over them
+  double hole_share = 0.5;             ///< a band is a hole where this share of its samples has no depth
+  double max_hole_extension_m = 0.08;  ///< a side moves out over a hole by at most this much
+  double min_own_hole_share = 0.05;    ///< ... and only when this share of the face's own depth is holes too
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -170,6 +174,24 @@ struct EdgeFitOptions {
     v.field("max_end_trim_share", max_end_trim_share,
             "A side moves in by at most this share of the face's extent across it (sunken_end_bands).",
             schema::range(0.0, 0.5));
+    v.field("hole_end_bands", hole_end_bands,
+            "Before the fit, a side moves out over the bands of end_band_m outside it where the sensor has no "
+            "depth, when at least this many of them are such holes and the depth beyond them is not the face's "
+            "level: glossy film saturates the ToF over part of a top, and the region grown from depth ends at "
+            "the hole, up to 60 mm short of the box's end and beyond the side search (search_m). The fit keeps "
+            "the moved side only when it snaps at least three sides there. 0 = never.",
+            schema::range(0, 32));
+    v.field("hole_share", hole_share,
+            "A band outside a side is a hole where at least this share of its samples has no depth "
+            "(hole_end_bands).",
+            schema::range(0.05, 1.0));
+    v.field("max_hole_extension_m", max_hole_extension_m,
+            "A side moves out over holes by at most this much (m, hole_end_bands).", schema::range(0.0, 0.2));
+    v.field("min_own_hole_share", min_own_hole_share,
+            "Sides move out over holes only when at least this share of the depth inside the face is holes too: "
+            "the ToF loses a glossy top in specks as well as over its specular patch, and beside a matte face a "
+            "hole is another box's (hole_end_bands).",
+            schema::range(0.0, 1.0));
     v.field("reorient_max_length_m", reorient_max_length_m,
             "Only faces up to this long are turned: a longer face's depth outline spans enough pixels to set its "
             "axis, and reading the image around a large face (the bin floor) costs milliseconds (m).",
@@ -188,6 +210,7 @@ struct EdgeFitReport {
   int raised_points = 0;         ///< depth points inside the rectangle well above the face, left out of the refit
   double turned_deg = 0.0;       ///< the rectangle was turned this much to the image's edge direction first
   int ends_trimmed = 0;          ///< sides moved in first, off depth well below the face (trim_sunken_ends)
+  int sides_over_holes = 0;      ///< sides moved out first over depth holes, and kept (extend_over_holes)
 };
 
 class EdgeFitter {
@@ -215,6 +238,10 @@ class EdgeFitter {
   /// Moves in, before the fit, each side whose outer bands of depth lie well below the face (a rectangle
   /// that took in the floor beyond a box's end); returns how many sides moved.
   int trim_sunken_ends(Face& face, const OrganizedCloud& cloud, double depth_noise_m) const;
+  /// Sets `extended` to `face` with each side moved out over the hole_end_bands or more bands without
+  /// depth beyond it, when depth off the face's level follows (a glossy top the ToF lost); returns how
+  /// many sides moved (0: `extended` untouched).
+  int extend_over_holes(const Face& face, const OrganizedCloud& cloud, Face& extended) const;
   /// The last sample index (0 .. 2 reach) along a side's search line, from `side_point` out along `outward`
   /// by `step`, that the camera sees over the bin floor; -1 when none is.
   int last_inside_bin(const Eigen::Vector3d& side_point, const Eigen::Vector3d& outward, int reach, double step) const;
@@ -235,6 +262,8 @@ class EdgeFitter {
                     double shift_m) const;
   /// The depth grid pixel a base-frame point falls on, when it is in the grid and measured.
   std::optional<std::size_t> depth_pixel(const OrganizedCloud& cloud, const Eigen::Vector3d& p) const;
+  /// The depth grid pixel a base-frame point falls on, when it is in the grid, measured or not.
+  std::optional<std::size_t> depth_grid_pixel(const OrganizedCloud& cloud, const Eigen::Vector3d& p) const;
   /// Pixel of a base-frame point, false when behind the camera.
   bool to_pixel(const Eigen::Vector3d& p, cv::Point2d& uv) const;
 
