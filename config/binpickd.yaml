@@ -600,6 +600,11 @@ perception:
       # A parallel line inside that band, at least this strong compared with the strongest, is taken
       # as the top edge. [0 to 2]
       inner_edge_ratio: 0.5
+      # The strongest line is the top edge itself, and no inner line is taken for it, when a
+      # parallel line at least this strong (share of the strongest) lies 0.6 to 1.1 times the band's
+      # width outside it: the band's foot. Without it a label edge a few millimetres inside a tall
+      # box's top edge was taken, and narrow boxes came out 6 mm narrow. 0 = never checked. [0 to 2]
+      foot_edge_ratio: 0.8
       # The face's surroundings are read this far outside its outline, to find higher surfaces
       # against it (m). [0 to 0.1]
       border_offset_m: 0.01

@@ -934,7 +934,18 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
           inner_clear = clear;
         }
       }
-      if (inner_i0 >= 0 && inner_best >= options_.inner_edge_ratio * best_strength) {
+      // Unless the strongest line is the top edge itself: then the side's foot shows as a second
+      // line about the band's width outside it, and a line inside is print (a label edge 6 mm in).
+      bool strongest_is_top = false;
+      if (options_.foot_edge_ratio > 0.0) {
+        const int foot_nearest = best_i0 + static_cast<int>(std::lround(0.6 * band / step));
+        const int foot_farthest = std::min(span - 1, best_i0 + static_cast<int>(std::lround(1.1 * band / step)));
+        for (int i0 = foot_nearest; i0 <= foot_farthest && !strongest_is_top; ++i0) {
+          int clear = 0;
+          strongest_is_top = line_score(i0, clear) >= options_.foot_edge_ratio * best_strength;
+        }
+      }
+      if (!strongest_is_top && inner_i0 >= 0 && inner_best >= options_.inner_edge_ratio * best_strength) {
         best.shift_m = (inner_i0 - reach) * step;
         best.edge_share = static_cast<double>(inner_clear) / usable;
         ++report.side_bands_skipped;

@@ -557,5 +557,46 @@ TEST(EdgeFit, AHoleBesideAWholeFaceIsNotTheFaces) {
   EXPECT_LT(face.length_m, box.size.x() - 0.04);
 }
 
+// A tall narrow box seen off the camera's axis shows its side as a band outside the top edge, and a
+// white label's edge runs 6 mm inside that edge. The strongest line is the top edge; the foot of
+// the band, a band's width outside it, says so, and the label's edge is not taken for the top.
+TEST(EdgeFit, ALabelEdgeInsideATallBoxsSeenSideIsNotTakenForTheTop) {
+  testing::SceneOptions options;
+  options.depth_noise_m = 0.004;
+  SceneBox tall = flat_box(1, 0.12, 0.10, 5.0, {0.13, 0.055, 0.11});
+  tall.surface = "none";
+  Scene scene = render_scene("labelled tall box", {tall}, options);
+  const SceneBox& box = scene.boxes.front();
+  const Eigen::Vector3d centre = true_centre(box);
+  const Eigen::Vector3d u = box.T_base_box.linear().col(0);
+  Eigen::Vector3d v = box.T_base_box.linear().col(1);
+  // The long side the camera sees: its outward direction points towards the camera's foot.
+  const Eigen::Vector3d camera = rgb_from_base(scene.calibration).inverse().translation();
+  if (v.head<2>().dot((camera - centre).head<2>()) < 0.0) v = -v;
+  const double half_w = box.size.y() / 2.0;
+  // The seam the test renderer draws around each top is no part of a real carton's edge.
+  const cv::Vec3b colour = box.color;
+  paint_quad(scene.frames.rgb.bgr, scene.calibration, centre + v * (half_w - 0.001), u, v, box.size.x() / 2.0, 0.001,
+             cv::Scalar(colour[0], colour[1], colour[2]));
+  constexpr double kLabelIn = 0.006;
+  paint_quad(scene.frames.rgb.bgr, scene.calibration, centre + v * (half_w - kLabelIn - 0.015), u, v,
+             0.45 * box.size.x(), 0.015, cv::Scalar(245, 245, 245));
+  const OrganizedCloud cloud = cloud_of(scene);
+
+  EdgeFitOptions unchecked;
+  unchecked.foot_edge_ratio = 0.0;
+  Face label = rough_face(box, {0.0, 0.0}, 0.0, 0.0);
+  const EdgeFitReport skipped =
+      EdgeFitter(unchecked, scene.calibration).fit(label, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
+  EXPECT_GE(skipped.side_bands_skipped, 1);
+  EXPECT_LT(label.width_m, box.size.y() - 0.004);  // what the check is for
+
+  Face face = rough_face(box, {0.0, 0.0}, 0.0, 0.0);
+  const EdgeFitReport report = EdgeFitter({}, scene.calibration).fit(face, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
+  EXPECT_GE(report.sides_snapped, 3);
+  EXPECT_NEAR(face.width_m, box.size.y(), 0.0025);
+  EXPECT_LT((face.T_base_face.translation() - centre).head<2>().norm(), 0.002);
+}
+
 }  // namespace
 }  // namespace binpick::vision

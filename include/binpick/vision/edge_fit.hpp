@@ -35,6 +35,7 @@ struct EdgeFitOptions {
   double distance_weight = 0.3;     ///< score lost per mm away from the depth rectangle, as a share of a clear edge
   double min_side_band_m = 0.002;   ///< a box side seen wider than this outside an edge may hide the top edge
   double inner_edge_ratio = 0.5;    ///< an inner line this strong (share of the best) within that band is the top edge
+  double foot_edge_ratio = 0.8;     ///< unless a line this strong lies a band's width outside the best (its foot)
   double border_offset_m = 0.010;   ///< the outline's surroundings are read this far outside it
   double border_height_m = 0.015;   ///< a surrounding point this far above the face's plane is higher
   double border_reach_m = 0.020;    ///< and counts where the higher surface reaches this near above the sample
@@ -90,6 +91,12 @@ struct EdgeFitOptions {
     v.field("inner_edge_ratio", inner_edge_ratio,
             "A parallel line inside that band, at least this strong compared with the strongest, is taken as the top "
             "edge.",
+            schema::range(0.0, 2.0));
+    v.field("foot_edge_ratio", foot_edge_ratio,
+            "The strongest line is the top edge itself, and no inner line is taken for it, when a parallel line at "
+            "least this strong (share of the strongest) lies 0.6 to 1.1 times the band's width outside it: the "
+            "band's foot. Without it a label edge a few millimetres inside a tall box's top edge was taken, and "
+            "narrow boxes came out 6 mm narrow. 0 = never checked.",
             schema::range(0.0, 2.0));
     v.field("border_offset_m", border_offset_m,
             "The face's surroundings are read this far outside its outline, to find higher surfaces against it (m).",
