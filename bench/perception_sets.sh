@@ -71,6 +71,8 @@ declare -A flags=(
   [fresh10-adjacent]="--scene adjacent --frames 1"
   [fresh11-cluttered]="--scene cluttered --frames 1"
   [fresh11-adjacent]="--scene adjacent --frames 1"
+  [fresh12-cluttered]="--scene cluttered --frames 1"
+  [fresh12-adjacent]="--scene adjacent --frames 1"
 )
 declare -A seeds=(
   [cluttered]="11 13" [adjacent]="11 21" [adjacent-avg4]="11 21"
@@ -85,12 +87,13 @@ declare -A seeds=(
   [fresh9-cluttered]="1301 1332" [fresh9-adjacent]="1301 1316"
   [fresh10-cluttered]="1401 1432" [fresh10-adjacent]="1401 1416"
   [fresh11-cluttered]="1501 1532" [fresh11-adjacent]="1501 1516"
+  [fresh12-cluttered]="1601 1632" [fresh12-adjacent]="1601 1616"
 )
 order=(cluttered adjacent adjacent-avg4 heldout-cluttered heldout-adjacent heldout-stacked tilted noise-1.5 noise-2
   fresh-cluttered fresh-adjacent fresh2-cluttered fresh3-cluttered fresh4-cluttered fresh4-adjacent
   fresh5-cluttered fresh5-adjacent fresh6-cluttered fresh6-adjacent fresh7-cluttered fresh7-adjacent
   fresh8-cluttered fresh8-adjacent fresh9-cluttered fresh9-adjacent
-  fresh10-cluttered fresh10-adjacent fresh11-cluttered fresh11-adjacent)
+  fresh10-cluttered fresh10-adjacent fresh11-cluttered fresh11-adjacent fresh12-cluttered fresh12-adjacent)
 sets=("$@")
 [[ ${#sets[@]} -eq 0 ]] && sets=("${order[@]}")
 for set in "${sets[@]}"; do
