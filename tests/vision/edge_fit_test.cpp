@@ -505,32 +505,42 @@ cv::Mat depth_with_a_lost_end(const Scene& scene, double lost_from_m, bool speck
   return depth;
 }
 
+constexpr double kLostEnd = 0.06;
+
+/// A 160 mm box whose last kLostEnd along its x axis have no depth (depth_with_a_lost_end).
+Scene scene_with_a_lost_end(bool speckled) {
+  testing::SceneOptions options;
+  options.depth_noise_m = 0.004;
+  Scene scene = render_scene("box", {testing::flat_box(1, 0.02, -0.01, 15.0, {0.16, 0.07, 0.06})}, options);
+  scene.frames.depth.depth = depth_with_a_lost_end(scene, scene.boxes.front().size.x() / 2.0 - kLostEnd, speckled);
+  return scene;
+}
+
+/// The box's top as the region grown from depth gives it: the part that kept its depth.
+Face part_with_depth(const SceneBox& box) {
+  Face face = rough_face(box, {0.0, 0.0}, 0.0, 0.0);
+  face.T_base_face.translation() -= face.T_base_face.linear().col(0) * (kLostEnd / 2.0);
+  face.length_m -= kLostEnd;
+  return face;
+}
+
 // Glossy film saturates the ToF over part of a top: the region grown from depth ends at the hole,
 // 60 mm short of the box's end and beyond the side search. The side moves out over the hole, and the
 // fit snaps it to the box's end in the image.
 TEST(EdgeFit, AnEndTheDepthLostIsFoundAcrossTheHole) {
-  testing::SceneOptions options;
-  options.depth_noise_m = 0.004;
-  Scene scene = render_scene("glossy box", {testing::flat_box(1, 0.02, -0.01, 15.0, {0.16, 0.07, 0.06})}, options);
+  const Scene scene = scene_with_a_lost_end(true);
   const SceneBox& box = scene.boxes.front();
-  constexpr double kLost = 0.06;
-  const double lost_from = box.size.x() / 2.0 - kLost;
-  scene.frames.depth.depth = depth_with_a_lost_end(scene, lost_from, true);
   const OrganizedCloud cloud = cloud_of(scene);
-  // The depth rectangle: the part of the top that kept its depth.
-  Face rough = rough_face(box, {0.0, 0.0}, 0.0, 0.0);
-  rough.T_base_face.translation() -= rough.T_base_face.linear().col(0) * (kLost / 2.0);
-  rough.length_m -= kLost;
 
   EdgeFitOptions kept;
   kept.hole_end_bands = 0;
-  Face short_face = rough;
+  Face short_face = part_with_depth(box);
   const EdgeFitReport unmoved =
       EdgeFitter(kept, scene.calibration).fit(short_face, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
   EXPECT_EQ(unmoved.sides_over_holes, 0);
   EXPECT_LT(short_face.length_m, box.size.x() - 0.04);
 
-  Face face = rough;
+  Face face = part_with_depth(box);
   const EdgeFitReport report = EdgeFitter({}, scene.calibration).fit(face, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
   EXPECT_EQ(report.sides_over_holes, 1);
   EXPECT_GE(report.sides_snapped, 3);
@@ -542,17 +552,11 @@ TEST(EdgeFit, AnEndTheDepthLostIsFoundAcrossTheHole) {
 // A hole beside a face whose own depth is whole is another surface's (a glossy box next to a matte
 // one): the matte face keeps its side.
 TEST(EdgeFit, AHoleBesideAWholeFaceIsNotTheFaces) {
-  testing::SceneOptions options;
-  options.depth_noise_m = 0.004;
-  Scene scene = render_scene("matte box", {testing::flat_box(1, 0.02, -0.01, 15.0, {0.16, 0.07, 0.06})}, options);
+  const Scene scene = scene_with_a_lost_end(false);
   const SceneBox& box = scene.boxes.front();
-  constexpr double kLost = 0.06;
-  scene.frames.depth.depth = depth_with_a_lost_end(scene, box.size.x() / 2.0 - kLost, false);
-  const OrganizedCloud cloud = cloud_of(scene);
-  Face face = rough_face(box, {0.0, 0.0}, 0.0, 0.0);
-  face.T_base_face.translation() -= face.T_base_face.linear().col(0) * (kLost / 2.0);
-  face.length_m -= kLost;
-  const EdgeFitReport report = EdgeFitter({}, scene.calibration).fit(face, cloud, cv::Mat(), scene.frames.rgb.bgr, 0.0);
+  Face face = part_with_depth(box);
+  const EdgeFitReport report =
+      EdgeFitter({}, scene.calibration).fit(face, cloud_of(scene), cv::Mat(), scene.frames.rgb.bgr, 0.0);
   EXPECT_EQ(report.sides_over_holes, 0);
   EXPECT_LT(face.length_m, box.size.x() - 0.04);
 }
