@@ -559,7 +559,8 @@ int EdgeFitter::extend_over_holes(const Face& face, const OrganizedCloud& cloud,
     const Eigen::Vector3d along = axes.col(static_cast<Eigen::Index>(1 - axis));
     const double half_along = 0.9 * half[1 - axis];
     const int lines = std::max(3, static_cast<int>(2.0 * half_along / options_.end_band_m));
-    // Per band outwards: samples without depth, and measured ones at the face's level.
+    // Band k outwards: its samples without depth, measured, and measured at the face's level. The
+    // hole runs over bands 0 .. k-1; without depth beyond max_bands, or up to a wall, nothing moves.
     int k = 0;
     bool beyond_is_off_level = false;
     for (; k <= max_bands; ++k) {
@@ -587,7 +588,7 @@ int EdgeFitter::extend_over_holes(const Face& face, const OrganizedCloud& cloud,
       beyond_is_off_level = 2 * level < measured;
       break;
     }
-    if (k < options_.hole_end_bands || k > max_bands || !beyond_is_off_level) continue;
+    if (k < options_.hole_end_bands || !beyond_is_off_level) continue;
     moved[static_cast<std::size_t>(side)] = k * band;
     ++sides;
   }
