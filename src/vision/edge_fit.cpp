@@ -254,6 +254,17 @@ double fold_deg(const std::vector<WeightedPoint>& points, const WeightedPlane& w
   return fold;
 }
 
+/// Moves each side of `face` (u+, u-, v+, v-) out by `out_m` (in where negative), on the face's plane;
+/// both sides of an axis may move, and the face keeps what lies between them.
+void move_sides_out(Face& face, const std::array<double, 4>& out_m) {
+  const Eigen::Matrix3d axes = face.T_base_face.linear();
+  const double du = (out_m[0] - out_m[1]) / 2.0, dv = (out_m[2] - out_m[3]) / 2.0;
+  face.T_base_face.translation() += axes.col(0) * du + axes.col(1) * dv;
+  face.length_m += out_m[0] + out_m[1];
+  face.width_m += out_m[2] + out_m[3];
+  keep_long_side_on_x(face);
+}
+
 }  // namespace
 
 EdgeFitter::EdgeFitter(const EdgeFitOptions& options, const CellCalibration& calibration)
@@ -514,12 +525,7 @@ int EdgeFitter::trim_sunken_ends(Face& face, const OrganizedCloud& cloud, double
     ++sides;
   }
   if (sides == 0) return 0;
-  // Both sides of an axis may move; the face keeps what lies between them.
-  const double du = (moved[1] - moved[0]) / 2.0, dv = (moved[3] - moved[2]) / 2.0;
-  face.T_base_face.translation() += axes.col(0) * du + axes.col(1) * dv;
-  face.length_m -= moved[0] + moved[1];
-  face.width_m -= moved[2] + moved[3];
-  keep_long_side_on_x(face);
+  move_sides_out(face, {-moved[0], -moved[1], -moved[2], -moved[3]});
   return sides;
 }
 
@@ -538,11 +544,10 @@ int EdgeFitter::extend_over_holes(const Face& face, const OrganizedCloud& cloud,
   // top in specks as well as over its specular patch. Beside a matte face, a hole is another box's.
   {
     int holes = 0, samples = 0;
-    const double spacing = options_.end_band_m;
     // Well inside the rectangle, whose sides may still lie a centimetre off over a neighbour's hole.
     constexpr double kInner = 0.7;
-    for (double u = -kInner * half[0]; u <= kInner * half[0]; u += spacing) {
-      for (double v = -kInner * half[1]; v <= kInner * half[1]; v += spacing) {
+    for (double u = -kInner * half[0]; u <= kInner * half[0]; u += band) {
+      for (double v = -kInner * half[1]; v <= kInner * half[1]; v += band) {
         const std::optional<std::size_t> index = depth_grid_pixel(cloud, centre + axes.col(0) * u + axes.col(1) * v);
         if (!index) continue;
         ++samples;
@@ -593,12 +598,8 @@ int EdgeFitter::extend_over_holes(const Face& face, const OrganizedCloud& cloud,
     ++sides;
   }
   if (sides == 0) return 0;
-  const double du = (moved[0] - moved[1]) / 2.0, dv = (moved[2] - moved[3]) / 2.0;
   extended = face;
-  extended.T_base_face.translation() += axes.col(0) * du + axes.col(1) * dv;
-  extended.length_m += moved[0] + moved[1];
-  extended.width_m += moved[2] + moved[3];
-  keep_long_side_on_x(extended);
+  move_sides_out(extended, moved);
   return sides;
 }
 
