@@ -388,6 +388,18 @@ perception:
       max_angle_deg: 5
       # Largest distance of one region's centroid from the other's plane (m). [0 to 0.1]
       max_offset_m: 0.008
+      # Two regions whose planes both lie within this of the bin floor's plane are joined when their
+      # centroids' heights above the floor agree within max_offset_m, whatever the angle between
+      # their planes: over dark print the ToF's weaker return doubles its noise, and a box's top
+      # broke into two regions whose planes stood 9 deg apart, the smaller one's tilt uncertain by
+      # that much (deg; 0 = planes compared only by max_angle_deg and max_offset_m). [0 to 45]
+      level_tilt_deg: 10
+      # Two regions joined by their heights (level_tilt_deg) together fill their minimum-area
+      # rectangle on the grid at least this well: the two parts of one box's top make one rectangle
+      # (0.81 measured), two boxes of one height side by side at an angle or offset, an L (0.67 and
+      # less); equal boxes pressed together make a rectangle too, and the seam split cuts them. [0
+      # to 1]
+      min_level_fill: 0.6
     # Regions that are not rectangles cut through their concave corners.
     concave_split:
       # Cut regions that are not rectangles (touching boxes of nearly one height) through their

@@ -703,6 +703,23 @@ SegmentMerger::GapCrossing SegmentMerger::cross_gap(const OrganizedCloud& cloud,
   return crossing;
 }
 
+bool SegmentMerger::on_one_level(const OrganizedCloud& cloud, const Regions& regions, const std::vector<Plane>& planes,
+                                 std::size_t a, std::size_t b) const {
+  if (options_.level_tilt_deg <= 0.0) return false;
+  const double cos_level = std::cos(options_.level_tilt_deg * kDegToRad);
+  if (std::abs(planes[a].normal.dot(up_)) < cos_level || std::abs(planes[b].normal.dot(up_)) < cos_level) return false;
+  if (std::abs(up_.dot(planes[a].centroid - planes[b].centroid)) > options_.max_offset_m) return false;
+  std::vector<cv::Point> grid;
+  grid.reserve(regions.pixels[a].size() + regions.pixels[b].size());
+  for (const std::size_t r : {a, b}) {
+    for (const int i : regions.pixels[r]) grid.emplace_back(i % cloud.width, i / cloud.width);
+  }
+  // The rectangle runs through the outermost pixels' centres: it spans one pixel more each way.
+  const cv::RotatedRect rect = cv::minAreaRect(grid);
+  const double area = (static_cast<double>(rect.size.width) + 1.0) * (static_cast<double>(rect.size.height) + 1.0);
+  return static_cast<double>(grid.size()) >= options_.min_level_fill * area;
+}
+
 int SegmentMerger::merge(const OrganizedCloud& cloud, int segment_count, const std::vector<Plane>& planes,
                          Regions& regions) const {
   if (!options_.enabled) return 0;
@@ -738,8 +755,9 @@ int SegmentMerger::merge(const OrganizedCloud& cloud, int segment_count, const s
       const bool same_segment = segment[a] >= 0 && segment[b] == segment[a];
       const bool unlabelled = segment[a] < 0 && segment[b] < 0;
       if (!same_segment && !unlabelled) continue;
-      if (std::abs(planes[a].normal.dot(planes[b].normal)) < cos_max) continue;
-      if (std::abs(planes[a].distance(planes[b].centroid)) > options_.max_offset_m) continue;
+      const bool on_one_plane = std::abs(planes[a].normal.dot(planes[b].normal)) >= cos_max &&
+                                std::abs(planes[a].distance(planes[b].centroid)) <= options_.max_offset_m;
+      if (!on_one_plane && !on_one_level(cloud, regions, planes, a, b)) continue;
       if (unlabelled) {
         // Fragments of one face: close together with nothing lower between them (two boxes of
         // one height have the floor or a gap between them, however near their grid boxes are),

@@ -56,7 +56,7 @@ class Pipeline::Impl {
         hole_filler(opts.fast.hole_filling),
         normals(opts.fast.normals),
         grower(opts.fast.region_growing),
-        merger(opts.fast.segment_merge),
+        merger(opts.fast.segment_merge, floor_up(calib)),
         concave(opts.fast.concave_split, calib),
         step_splitter(opts.fast.step_split, floor_up(calib)),
         fold_splitter(opts.fast.fold_split),

@@ -19,6 +19,7 @@ binpick_add_gtest(bin_crop_test SOURCES bin_crop_test.cpp DEPS binpick_vision_te
 binpick_add_gtest(saturation_fill_test SOURCES saturation_fill_test.cpp DEPS binpick_vision LABELS unit)
 binpick_add_gtest(concave_split_test SOURCES concave_split_test.cpp DEPS binpick_vision LABELS unit)
 binpick_add_gtest(step_split_test SOURCES step_split_test.cpp DEPS binpick_vision LABELS unit)
+binpick_add_gtest(segment_merge_test SOURCES segment_merge_test.cpp DEPS binpick_vision LABELS unit)
 binpick_add_gtest(fold_split_test SOURCES fold_split_test.cpp DEPS binpick_vision LABELS unit)
 binpick_add_gtest(overlap_trim_test SOURCES overlap_trim_test.cpp DEPS binpick_vision LABELS unit)
 binpick_add_gtest(detection_tools_test SOURCES detection_tools_test.cpp

@@ -338,6 +338,8 @@ struct SegmentMergeOptions {
   double min_label_share = 0.5;          ///< a region belongs to the segment most of its labelled pixels carry
   double max_angle_deg = 5.0;            ///< the fragments' planes are parallel within this
   double max_offset_m = 0.008;           ///< and one's centroid lies this close to the other's plane
+  double level_tilt_deg = 10.0;          ///< or both lie this near the floor's plane and their heights agree
+  double min_level_fill = 0.6;           ///< ...and together fill their minimum-area rectangle this well
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -352,6 +354,19 @@ struct SegmentMergeOptions {
             schema::range(0.0, 45.0));
     v.field("max_offset_m", max_offset_m, "Largest distance of one region's centroid from the other's plane (m).",
             schema::range(0.0, 0.1));
+    v.field("level_tilt_deg", level_tilt_deg,
+            "Two regions whose planes both lie within this of the bin floor's plane are joined when their centroids' "
+            "heights above the floor agree within max_offset_m, whatever the angle between their planes: over dark "
+            "print the ToF's weaker return doubles its noise, and a box's top broke into two regions whose planes "
+            "stood 9 deg apart, the smaller one's tilt uncertain by that much (deg; 0 = planes compared only by "
+            "max_angle_deg and max_offset_m).",
+            schema::range(0.0, 45.0));
+    v.field("min_level_fill", min_level_fill,
+            "Two regions joined by their heights (level_tilt_deg) together fill their minimum-area rectangle on the "
+            "grid at least this well: the two parts of one box's top make one rectangle (0.81 measured), two boxes "
+            "of one height side by side at an angle or offset, an L (0.67 and less); equal boxes pressed together "
+            "make a rectangle too, and the seam split cuts them.",
+            schema::range(0.0, 1.0));
   }
 };
 
@@ -512,11 +527,15 @@ int dominant_segment(const OrganizedCloud& cloud, const std::vector<int>& region
 
 class SegmentMerger {
  public:
-  explicit SegmentMerger(const SegmentMergeOptions& options) : options_(options) {}
+  /// `up` is the bin floor's normal: heights are measured along it.
+  SegmentMerger(const SegmentMergeOptions& options, const Eigen::Vector3d& up) : options_(options), up_(up) {}
   /// Joins fragments in place; `planes` are the regions' planes; returns how many joins were made.
   int merge(const OrganizedCloud& cloud, int segment_count, const std::vector<Plane>& planes, Regions& regions) const;
 
  private:
+  /// Whether regions a and b lie at one height, both level, and make one rectangle together (level_tilt_deg).
+  bool on_one_level(const OrganizedCloud& cloud, const Regions& regions, const std::vector<Plane>& planes,
+                    std::size_t a, std::size_t b) const;
   /// Pixels on the line between two regions' centres, by height against the first one's plane.
   struct GapCrossing {
     int higher = 0;  ///< at least min_occluder_height_m above
@@ -526,6 +545,7 @@ class SegmentMerger {
   GapCrossing cross_gap(const OrganizedCloud& cloud, const Regions& regions, const std::vector<Plane>& planes, int a,
                         int b) const;
   SegmentMergeOptions options_;
+  Eigen::Vector3d up_;
 };
 
 /// Two touching boxes whose tops differ by less than the depth noise grow into
