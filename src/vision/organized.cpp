@@ -1516,43 +1516,52 @@ SeamSplitter::CutReading SeamSplitter::read_cut(const Face& face, const cv::Mat&
   }
   CutReading reading;
   reading.share = static_cast<double>(best_seen) / kLines;
-  // The lines' median grey at each distance from that line; its darkest within 1.5 mm against its
-  // darker side, the median 4-10 mm out.
+  // Each line's greys over its own darker side (its median 4-10 mm out), the lines' median of that at
+  // each distance from the line, and its darkest within 1.5 mm. Print beside the seam on some lines
+  // only (a black patch on one box) makes those lines' darker side as dark as the gap, and a median
+  // of the greys themselves read such seams as print; over each line's own side, the lines with a
+  // light side still show the gap dark.
   constexpr int kProfile = 20, kNear = 3, kSideFrom = 8;
-  std::vector<float> profile(2 * kProfile + 1, -1.0f);
+  std::vector<float> darker_side(static_cast<std::size_t>(kLines), -1.0f);
   std::vector<float> column;
-  for (int r = -kProfile; r <= kProfile; ++r) {
+  for (int line = 0; line < kLines; ++line) {
+    const float* grey = &greys[static_cast<std::size_t>(line * kSamples)];
+    const int centre = centre_of(line, best_shift, best_slope);
+    float darker = 256.0f;
+    for (const int sign : {-1, 1}) {
+      column.clear();
+      for (int r = kSideFrom; r <= kProfile; ++r) {
+        const int k = centre + sign * r;
+        if (k >= 0 && k < kSamples && grey[k] >= 0.0f) column.push_back(grey[k]);
+      }
+      if (column.empty()) {
+        darker = -1.0f;
+        break;
+      }
+      const auto mid = column.begin() + static_cast<std::ptrdiff_t>(column.size() / 2);
+      std::nth_element(column.begin(), mid, column.end());
+      darker = std::min(darker, *mid);
+    }
+    darker_side[static_cast<std::size_t>(line)] = darker;
+  }
+  float darkest = std::numeric_limits<float>::infinity();
+  for (int r = -kNear; r <= kNear; ++r) {
     column.clear();
     for (int line = 0; line < kLines; ++line) {
+      const float side = darker_side[static_cast<std::size_t>(line)];
       const int k = centre_of(line, best_shift, best_slope) + r;
-      if (k < 0 || k >= kSamples) continue;
+      // A side black or unread says nothing of how dark the line is.
+      if (side < 1.0f || k < 0 || k >= kSamples) continue;
       const float grey = greys[static_cast<std::size_t>(line * kSamples + k)];
-      if (grey >= 0.0f) column.push_back(grey);
+      if (grey >= 0.0f) column.push_back(grey / side);
     }
     if (2 * static_cast<int>(column.size()) < kLines) continue;
     const auto mid = column.begin() + static_cast<std::ptrdiff_t>(column.size() / 2);
     std::nth_element(column.begin(), mid, column.end());
-    profile[static_cast<std::size_t>(r + kProfile)] = *mid;
+    darkest = std::min(darkest, *mid);
   }
-  const auto side_median = [&](int sign) {
-    column.clear();
-    for (int r = kSideFrom; r <= kProfile; ++r) {
-      const float grey = profile[static_cast<std::size_t>(sign * r + kProfile)];
-      if (grey >= 0.0f) column.push_back(grey);
-    }
-    if (column.empty()) return -1.0f;
-    const auto mid = column.begin() + static_cast<std::ptrdiff_t>(column.size() / 2);
-    std::nth_element(column.begin(), mid, column.end());
-    return *mid;
-  };
-  float darkest = 256.0f;
-  for (int r = -kNear; r <= kNear; ++r) {
-    const float grey = profile[static_cast<std::size_t>(r + kProfile)];
-    if (grey >= 0.0f) darkest = std::min(darkest, grey);
-  }
-  const float darker_side = std::min(side_median(-1), side_median(1));
-  // Unread, or a side black: nothing says it is dark, so the share alone decides.
-  reading.dark_ratio = darkest <= 255.0f && darker_side >= 1.0f ? static_cast<double>(darkest / darker_side) : 1.0;
+  // Unread on most lines: nothing says it is dark, so the share alone decides.
+  reading.dark_ratio = std::isfinite(darkest) ? static_cast<double>(darkest) : 1.0;
   return reading;
 }
 

@@ -128,6 +128,16 @@ nlohmann::json judge_pressed_bin(const fs::path& root, int seed, const std::stri
   return nlohmann::json::parse(in);
 }
 
+TEST_F(DetectionTools, ASeamBesideBlackPrintIsNotJoinedAgainAsPrint) {
+  // Fresh12 adjacent seed 1610: printed cartons of one height. Between two of them, black print on
+  // one runs up to the seam over most of its length, and the cut there was read again as print (its
+  // darkness measured on the lines' median grey, which the black lines set) and joined: 6 of the 10
+  // found. Read over each line's own darker side, it is kept, and a print cut elsewhere is joined.
+  const nlohmann::json pressed = judge_pressed_bin(root_, 1610, "perception: {}\n");
+  EXPECT_GE(pressed["overall"]["count"].get<int>(), 8);
+  EXPECT_LE(pressed["detections"].get<int>() - pressed["overall"]["count"].get<int>(), 1);
+}
+
 TEST_F(DetectionTools, TheBinWallsFootIsNotTakenForTheEndOfABoxBesideIt) {
   // Fresh adjacent seed 1008: low cartons 11-22 mm from the bin walls. The walls' foot, floor against
   // dark wall, lay on their ends' side search and pulled those ends out by 9-15 mm.

@@ -463,9 +463,13 @@ struct SeamSplitOptions {
             "may run beside it. 0 = this rule off (with recheck_light_share 0 as well, never joined).",
             schema::range(0.0, 1.0));
     v.field("recheck_dark_ratio", recheck_dark_ratio,
-            "The darkest grey within 1.5 mm of the cut over the grey 4-10 mm to its darker side (the lines' "
-            "median profile): a gap between boxes is dark (0.15-0.52 there), a print edge is not (0.79-1.2). A "
-            "cut read above this ratio and on fewer than recheck_share of the lines is joined again.",
+            "Each line's grey over the grey 4-10 mm to that line's darker side, the lines' median of it at each "
+            "distance, and its darkest within 1.5 mm of the cut: a gap between boxes is dark (0.15-0.52 there), "
+            "a print edge is not (0.79-1.2; both measured on the lines' median grey, before each line was read "
+            "over its own side). Black print running up to a seam on most of its lines made that median grey "
+            "as dark as the gap; over their own sides, the lines with a light side still show the gap dark "
+            "(0.98 before, 0.71 now, on fresh12 adjacent seed 1610). A cut read above this ratio and on fewer "
+            "than recheck_share of the lines is joined again.",
             schema::range(0.0, 10.0));
     v.field("recheck_light_share", recheck_light_share,
             "A cut read again on fewer than this share of the lines is print too where it is lighter than "
