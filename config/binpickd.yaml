@@ -396,10 +396,10 @@ perception:
       level_tilt_deg: 10
       # Two regions joined by their heights (level_tilt_deg) together fill their minimum-area
       # rectangle on the grid at least this well: the two parts of one box's top make one rectangle
-      # (0.81 measured), two boxes of one height side by side at an angle or offset, an L (0.67 and
-      # less); equal boxes pressed together make a rectangle too, and the seam split cuts them. [0
-      # to 1]
-      min_level_fill: 0.6
+      # (0.81 measured), two boxes of one height side by side, offset along their common side, do
+      # not (0.67: joined at 0.6, the seam split then cut them 11 mm off); equal boxes pressed
+      # together make a rectangle too, and the seam split cuts them. [0 to 1]
+      min_level_fill: 0.7
     # Regions that are not rectangles cut through their concave corners.
     concave_split:
       # Cut regions that are not rectangles (touching boxes of nearly one height) through their

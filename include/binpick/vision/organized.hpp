@@ -339,7 +339,7 @@ struct SegmentMergeOptions {
   double max_angle_deg = 5.0;            ///< the fragments' planes are parallel within this
   double max_offset_m = 0.008;           ///< and one's centroid lies this close to the other's plane
   double level_tilt_deg = 10.0;          ///< or both lie this near the floor's plane and their heights agree
-  double min_level_fill = 0.6;           ///< ...and together fill their minimum-area rectangle this well
+  double min_level_fill = 0.7;           ///< ...and together fill their minimum-area rectangle this well
 
   template <class Visitor>
   void describe(Visitor& v) {
@@ -364,8 +364,9 @@ struct SegmentMergeOptions {
     v.field("min_level_fill", min_level_fill,
             "Two regions joined by their heights (level_tilt_deg) together fill their minimum-area rectangle on the "
             "grid at least this well: the two parts of one box's top make one rectangle (0.81 measured), two boxes "
-            "of one height side by side at an angle or offset, an L (0.67 and less); equal boxes pressed together "
-            "make a rectangle too, and the seam split cuts them.",
+            "of one height side by side, offset along their common side, do not (0.67: joined at 0.6, the seam "
+            "split then cut them 11 mm off); equal boxes pressed together make a rectangle too, and the seam "
+            "split cuts them.",
             schema::range(0.0, 1.0));
   }
 };
