@@ -25,6 +25,11 @@ constexpr double kDegToRad = kPi / 180.0;
 
 bool finite(const Eigen::Vector3f& v) { return !std::isnan(v.x()); }
 
+/// Index of element `column` of row `row` in a row-major array `width` wide; widened before the product.
+std::size_t row_index(int row, int width, int column = 0) {
+  return static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(column);
+}
+
 }  // namespace
 
 double estimate_depth_noise_m(const cv::Mat& depth_m) {
@@ -131,7 +136,7 @@ cv::Mat DepthSmoother::smooth(const cv::Mat& depth_m, double sigma_depth_m) cons
   if (!options_.enabled || depth_m.empty()) return depth_m.clone();
   cv::Mat out;
   cv::bilateralFilter(depth_m, out, options_.diameter_px, sigma_depth_m, options_.sigma_space_px);
-  out.setTo(0.0f, depth_m <= 0.0f);
+  out.setTo(0.0, depth_m <= 0.0);
   return out;
 }
 
@@ -354,7 +359,7 @@ int SaturationFiller::fill(cv::Mat& depth_m, const cv::Mat& amplitude) const {
   }
   cv::Mat amplitude_high;
   cv::compare(amplitude, options_.saturated_amplitude, amplitude_high, cv::CMP_GE);
-  const cv::Mat saturated = amplitude_high & (depth_m <= 0.0f);
+  const cv::Mat saturated = amplitude_high & (depth_m <= 0.0);
   cv::Mat patches, stats, centroids;
   const int count = cv::connectedComponentsWithStats(saturated, patches, stats, centroids, 8, CV_32S);
   const cv::Mat rim_kernel =
@@ -962,7 +967,7 @@ std::vector<int> border_pixels(int width, int height, const std::vector<int>& re
   std::vector<std::uint8_t> member(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0);
   for (const int i : region) member[static_cast<std::size_t>(i)] = 1;
   const auto in = [&](int u, int v) {
-    return u >= 0 && v >= 0 && u < width && v < height && member[static_cast<std::size_t>(v * width + u)] != 0;
+    return u >= 0 && v >= 0 && u < width && v < height && member[row_index(v, width, u)] != 0;
   };
   std::vector<int> border;
   for (const int i : region) {
@@ -1068,7 +1073,7 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, con
   // B, G, R of each sample, channel by channel; a negative grey marks a sample off the image.
   // `mid_greys` lie half a step after each sample: a dark seam one RGB pixel (0.5 mm) wide falls
   // between millimetre samples, and the nearest of them reads little of it.
-  const auto samples = static_cast<std::size_t>(steps * kLines);
+  const auto samples = row_index(steps, kLines);
   std::array<std::vector<float>, 3> channels{std::vector<float>(samples, 0.0f), std::vector<float>(samples, 0.0f),
                                              std::vector<float>(samples, 0.0f)};
   std::vector<float> greys(samples, -1.0f);
@@ -1109,7 +1114,7 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, con
         return colour;
       };
       for (int k = k0; k <= last; ++k) {
-        const auto i = static_cast<std::size_t>(line * steps + k);
+        const auto i = row_index(line, steps, k);
         if (const auto colour = read(k, 0.0)) {
           for (std::size_t ch = 0; ch < 3; ++ch) channels[ch][i] = (*colour)[ch];
           greys[i] = detail::grey_of(*colour);
@@ -1143,7 +1148,7 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, con
       const int i = static_cast<int>(std::floor((d.dot(a) + along / 2.0) / kCell));
       const int j = static_cast<int>(std::floor((d.dot(b) + across / 2.0) / kCell));
       if (i >= 0 && i < cells_along && j >= 0 && j < cells_across) {
-        seen[static_cast<std::size_t>(j * cells_along + i)] = 1;
+        seen[row_index(j, cells_along, i)] = 1;
       }
     }
     occupied.assign(seen.size(), 0);
@@ -1152,10 +1157,10 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, con
         bool any = false;
         for (int jj = std::max(0, j - 1); jj <= std::min(cells_across - 1, j + 1) && !any; ++jj) {
           for (int ii = std::max(0, i - 1); ii <= std::min(cells_along - 1, i + 1) && !any; ++ii) {
-            any = seen[static_cast<std::size_t>(jj * cells_along + ii)] != 0;
+            any = seen[row_index(jj, cells_along, ii)] != 0;
           }
         }
-        occupied[static_cast<std::size_t>(j * cells_along + i)] = any ? 1 : 0;
+        occupied[row_index(j, cells_along, i)] = any ? 1 : 0;
       }
     }
   };
@@ -1165,8 +1170,7 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, con
     const int i = static_cast<int>(std::floor(((at + 0.5) * kStep) / kCell));
     const int j = static_cast<int>(std::floor((line_offset(line) + across / 2.0) / kCell));
     const auto on = [&](int ii) {
-      return ii >= 0 && ii < cells_along && j >= 0 && j < cells_across &&
-             occupied[static_cast<std::size_t>(j * cells_along + ii)] != 0;
+      return ii >= 0 && ii < cells_along && j >= 0 && j < cells_across && occupied[row_index(j, cells_along, ii)] != 0;
     };
     return on(i - side_cells) && on(i + side_cells);
   };
@@ -1185,7 +1189,7 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, con
   std::vector<int> has_valley(samples, 0);
   std::vector<float> line_contrast(static_cast<std::size_t>(steps));
   for (int line = 0; line < kLines; ++line) {
-    const auto first_sample = static_cast<std::size_t>(line * steps);
+    const auto first_sample = row_index(line, steps);
     // The colour line's contrast at every sample, channel by channel (branch-free: vectorised).
     std::fill(line_contrast.begin(), line_contrast.end(), 0.0f);
     for (const std::vector<float>& channel : channels) {
@@ -1239,8 +1243,8 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, con
   // pattern many.
   std::vector<int> changes(static_cast<std::size_t>((steps + 1) * kLines), 0);
   for (int line = 0; line < kLines; ++line) {
-    const float* row = &greys[static_cast<std::size_t>(line * steps)];
-    int* count = &changes[static_cast<std::size_t>(line * (steps + 1))];
+    const float* row = &greys[row_index(line, steps)];
+    int* count = &changes[row_index(line, steps + 1)];
     for (int at = 0; at < steps; ++at) {
       const bool strong = at + 1 < steps && row[at] >= 0.0f && row[at + 1] >= 0.0f &&
                           static_cast<double>(std::abs(row[at + 1] - row[at])) >= options_.min_valley;
@@ -1252,15 +1256,14 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, con
   std::vector<int> pattern(samples);
   std::vector<int> on_both_sides(samples);
   for (int line = 0; line < kLines; ++line) {
-    const int* count = &changes[static_cast<std::size_t>(line * (steps + 1))];
+    const int* count = &changes[row_index(line, steps + 1)];
     for (int at = 0; at < steps; ++at) {
-      pattern[static_cast<std::size_t>(line * steps + at)] =
-          count[std::min(steps, at + window + 1)] - count[std::max(0, at - window)];
+      pattern[row_index(line, steps, at)] = count[std::min(steps, at + window + 1)] - count[std::max(0, at - window)];
       // Of those beyond the seam's sides (past its own), the fewer on one side: the print of two boxes
       // lies on both sides of the seam between them, the bars of a barcode on one side of its last.
       const int before = count[std::max(0, at - offset)] - count[std::max(0, at - window)];
       const int after = count[std::min(steps, at + window + 1)] - count[std::min(steps, at + offset)];
-      on_both_sides[static_cast<std::size_t>(line * steps + at)] = std::min(before, after);
+      on_both_sides[row_index(line, steps, at)] = std::min(before, after);
     }
   }
   // Seam positions within reach of a cut read again as print are not taken where that cut ran
@@ -1299,7 +1302,7 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, con
       const int line_shift = shift[static_cast<std::size_t>(line)];
       const int lo = std::max(margin, offset - line_shift);
       const int hi = std::min(steps - margin, steps - offset - line_shift);
-      const std::size_t row = static_cast<std::size_t>(line * steps);
+      const std::size_t row = row_index(line, steps);
       detail::add_shifted_row(valleys.data() + row, has_valley.data() + row, line_shift, lo, hi, depth_sums.data(),
                               seen_counts.data());
     }
@@ -1312,7 +1315,7 @@ bool SeamSplitter::find_seam(const Face& face, const cv::Mat& bgr, int axis, con
       for (int line = 0; line < kLines; ++line) {
         const int at = k + shift[static_cast<std::size_t>(line)];
         if (at - offset < 0 || at + offset >= steps) continue;
-        const auto i = static_cast<std::size_t>(line * steps + at);
+        const auto i = row_index(line, steps, at);
         if (has_valley[i] == 0) continue;
         near_changes[static_cast<std::size_t>(listed)] = pattern[i];
         near_both_sides[static_cast<std::size_t>(listed)] = on_both_sides[i];
@@ -1410,8 +1413,8 @@ SeamSplitter::CutReading SeamSplitter::read_cut(const Face& face, const cv::Mat&
   const Eigen::Vector3d b = face.T_base_face.linear().col(1 - axis);
   const Eigen::Vector3d c = face.T_base_face.translation();
   std::array<std::vector<float>, 3> channels;
-  for (auto& channel : channels) channel.assign(static_cast<std::size_t>(kLines * kSamples), 0.0f);
-  std::vector<float> greys(static_cast<std::size_t>(kLines * kSamples), -1.0f);
+  for (auto& channel : channels) channel.assign(row_index(kLines, kSamples), 0.0f);
+  std::vector<float> greys(row_index(kLines, kSamples), -1.0f);
   std::array<double, kLines> line_at{};
   for (int line = 0; line < kLines; ++line) {
     const double s = from + (to - from) * line / (kLines - 1);
@@ -1427,7 +1430,7 @@ SeamSplitter::CutReading SeamSplitter::read_cut(const Face& face, const cv::Mat&
         const Eigen::Vector2d uv = uv0 + (uv1 - uv0) * (static_cast<double>(k - k0) / (k1 - k0));
         std::array<float, 3> colour;
         if (!detail::colour_at(bgr, cv::Point2d(uv.x(), uv.y()), colour)) continue;
-        const auto i = static_cast<std::size_t>(line * kSamples + k);
+        const auto i = row_index(line, kSamples, k);
         for (std::size_t ch = 0; ch < 3; ++ch) channels[ch][i] = colour[ch];
         greys[i] = detail::grey_of(colour);
       }
@@ -1448,7 +1451,7 @@ SeamSplitter::CutReading SeamSplitter::read_cut(const Face& face, const cv::Mat&
     for (int line = 0; line < kLines; ++line) {
       const double along = (line_at[static_cast<std::size_t>(line)] - middle) * slope * slope_step;
       const int centre = kHalf + static_cast<int>(std::lround(along / kStep));
-      slope_centre[static_cast<std::size_t>((slope + slopes) * kLines + line)] = centre;
+      slope_centre[row_index(slope + slopes, kLines, line)] = centre;
       reach = std::max(reach, std::abs(centre - kHalf));
     }
   }
@@ -1461,8 +1464,8 @@ SeamSplitter::CutReading SeamSplitter::read_cut(const Face& face, const cv::Mat&
   const int first_seen = std::max(0, kHalf - reach), last_seen = std::min(kSamples - 1, kHalf + reach);
   std::vector<int> seen_before(static_cast<std::size_t>(kLines * (kSamples + 1)), 0);
   for (int line = 0; line < kLines; ++line) {
-    const float* grey = &greys[static_cast<std::size_t>(line * kSamples)];
-    int* count = &seen_before[static_cast<std::size_t>(line * (kSamples + 1))];
+    const float* grey = &greys[row_index(line, kSamples)];
+    int* count = &seen_before[row_index(line, kSamples + 1)];
     for (int k = 0; k < kSamples; ++k) {
       bool sees = false;
       if (k >= first_seen && k <= last_seen && k - offset >= 0 && k + offset < kSamples && grey[k - offset] >= 0.0f &&
@@ -1476,7 +1479,7 @@ SeamSplitter::CutReading SeamSplitter::read_cut(const Face& face, const cv::Mat&
         if (whole) {
           sees = static_cast<double>(std::min(grey[k - offset], grey[k + offset]) - darkest) >= options_.min_valley;
           for (std::size_t ch = 0; ch < 3 && !sees; ++ch) {
-            const float* x = &channels[ch][static_cast<std::size_t>(line * kSamples)];
+            const float* x = &channels[ch][row_index(line, kSamples)];
             float low = 255.0f, high = 0.0f;
             for (int j = std::max(0, k - kCentre); j <= std::min(kSamples - 1, k + kCentre); ++j) {
               low = std::min(low, x[j]);
@@ -1493,7 +1496,7 @@ SeamSplitter::CutReading SeamSplitter::read_cut(const Face& face, const cv::Mat&
   }
   // The line that the most lines see within 2 mm of.
   const auto centre_of = [&](int line, int shift, int slope) {
-    return shift + slope_centre[static_cast<std::size_t>((slope + slopes) * kLines + line)];
+    return shift + slope_centre[row_index(slope + slopes, kLines, line)];
   };
   int best_seen = -1, best_shift = 0, best_slope = 0;
   for (int shift = -kShiftMost; shift <= kShiftMost; ++shift) {
@@ -1502,7 +1505,7 @@ SeamSplitter::CutReading SeamSplitter::read_cut(const Face& face, const cv::Mat&
       for (int line = 0; line < kLines; ++line) {
         const int k = centre_of(line, shift, slope);
         const int lo = std::clamp(k - kWindow, 0, kSamples), hi = std::clamp(k + kWindow + 1, 0, kSamples);
-        const int* count = &seen_before[static_cast<std::size_t>(line * (kSamples + 1))];
+        const int* count = &seen_before[row_index(line, kSamples + 1)];
         if (count[hi] > count[lo]) ++seen;
       }
       // Of equal counts, the line nearest the cut as made.
@@ -1525,7 +1528,7 @@ SeamSplitter::CutReading SeamSplitter::read_cut(const Face& face, const cv::Mat&
   std::vector<float> darker_side(static_cast<std::size_t>(kLines), -1.0f);
   std::vector<float> column;
   for (int line = 0; line < kLines; ++line) {
-    const float* grey = &greys[static_cast<std::size_t>(line * kSamples)];
+    const float* grey = &greys[row_index(line, kSamples)];
     const int centre = centre_of(line, best_shift, best_slope);
     float darker = 256.0f;
     for (const int sign : {-1, 1}) {
@@ -1552,7 +1555,7 @@ SeamSplitter::CutReading SeamSplitter::read_cut(const Face& face, const cv::Mat&
       const int k = centre_of(line, best_shift, best_slope) + r;
       // A side black or unread says nothing of how dark the line is.
       if (side < 1.0f || k < 0 || k >= kSamples) continue;
-      const float grey = greys[static_cast<std::size_t>(line * kSamples + k)];
+      const float grey = greys[row_index(line, kSamples, k)];
       if (grey >= 0.0f) column.push_back(grey / side);
     }
     if (2 * static_cast<int>(column.size()) < kLines) continue;
@@ -1715,7 +1718,8 @@ Cut cut_along(const cv::Mat& mask, const cv::Point2f& from, const cv::Point2f& t
 bool plane_point_at(const OrganizedCloud& cloud, const Plane& plane, cv::Point2f at, Eigen::Vector3d& out) {
   const int u = static_cast<int>(std::floor(at.x)), v = static_cast<int>(std::floor(at.y));
   if (u < 0 || v < 0 || u + 1 >= cloud.width || v + 1 >= cloud.height) return false;
-  const double fu = at.x - static_cast<float>(u), fv = at.y - static_cast<float>(v);
+  const auto fu = static_cast<double>(at.x - static_cast<float>(u)),
+             fv = static_cast<double>(at.y - static_cast<float>(v));
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (const auto& [du, dv, w] : {std::tuple{0, 0, (1.0 - fu) * (1.0 - fv)}, std::tuple{1, 0, fu * (1.0 - fv)},
                                   std::tuple{0, 1, (1.0 - fu) * fv}, std::tuple{1, 1, fu * fv}}) {
