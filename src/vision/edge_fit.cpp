@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "image_sampling.hpp"
+#include "row_index.hpp"
 #include "shifted_rows.hpp"
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -764,7 +765,7 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
     const Eigen::Vector3d along = axes.col(1 - axis);
     const double half_along = half[static_cast<std::size_t>(1 - axis)] * 0.9;
     const int lines = std::max(4, static_cast<int>(2.0 * half_along / options_.sample_spacing_m));
-    strength.assign(static_cast<std::size_t>(lines) * static_cast<std::size_t>(span), 0.0f);
+    strength.assign(detail::row_index(lines, span), 0.0f);
     along_m.assign(static_cast<std::size_t>(lines), 0.0);
     std::vector<bool> line_ok(static_cast<std::size_t>(lines), false);
     for (int j = 0; j < lines; ++j) {
@@ -788,8 +789,7 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
         const auto& a = colours[static_cast<std::size_t>(i)];
         const auto& b = colours[static_cast<std::size_t>(i) + 2];
         const float change = std::abs(a[0] - b[0]) + std::abs(a[1] - b[1]) + std::abs(a[2] - b[2]);
-        strength[static_cast<std::size_t>(j) * static_cast<std::size_t>(span) + static_cast<std::size_t>(i)] =
-            std::min(change, static_cast<float>(cap));
+        strength[detail::row_index(j, span, i)] = std::min(change, static_cast<float>(cap));
       }
     }
     const int usable = static_cast<int>(std::count(line_ok.begin(), line_ok.end(), true));
@@ -831,7 +831,7 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
     std::vector<double> prefix_strength((used + 1) * static_cast<std::size_t>(span), 0.0);
     std::vector<int> prefix_clear((used + 1) * static_cast<std::size_t>(span), 0);
     for (std::size_t k = 0; k < used; ++k) {
-      const auto row = static_cast<std::size_t>(used_lines[k]) * static_cast<std::size_t>(span);
+      const auto row = detail::row_index(used_lines[k], span);
       const std::size_t below = k * static_cast<std::size_t>(span), above = below + static_cast<std::size_t>(span);
       for (std::size_t i = 0; i < static_cast<std::size_t>(span); ++i) {
         const auto value = static_cast<double>(strength[row + i]);
@@ -852,9 +852,7 @@ EdgeFitReport EdgeFitter::fit_once(Face& face, const OrganizedCloud& cloud, cons
       for (std::size_t k = 0; k < used_lines.size(); ++k) {
         const int i = i0 + shift_of_line[k];
         if (i < 0 || i >= span) continue;
-        const auto value =
-            static_cast<double>(strength[static_cast<std::size_t>(used_lines[k]) * static_cast<std::size_t>(span) +
-                                         static_cast<std::size_t>(i)]);
+        const auto value = static_cast<double>(strength[detail::row_index(used_lines[k], span, i)]);
         sum += value;
         if (value >= 0.5 * cap) ++clear;
       }

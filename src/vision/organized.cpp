@@ -12,6 +12,7 @@
 #include "grid_component.hpp"
 #include "image_sampling.hpp"
 #include "parallel.hpp"
+#include "row_index.hpp"
 #include "shifted_rows.hpp"
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
@@ -25,10 +26,7 @@ constexpr double kDegToRad = kPi / 180.0;
 
 bool finite(const Eigen::Vector3f& v) { return !std::isnan(v.x()); }
 
-/// Index of element `column` of row `row` in a row-major array `width` wide; widened before the product.
-std::size_t row_index(int row, int width, int column = 0) {
-  return static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(column);
-}
+using detail::row_index;
 
 }  // namespace
 
